@@ -4,6 +4,17 @@ use std::collections::HashMap;
 
 use crate::PolyMesh;
 
+/// The subdivision rule of a vertex (Hoppe et al. 1994 crease rules).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VertexRule {
+    /// At most one sharp edge: the smooth mask over all neighbours.
+    Smooth,
+    /// Exactly two sharp edges, to these neighbours: the curve mask along them.
+    Crease(u32, u32),
+    /// Three or more sharp edges, or isolated: the vertex stays.
+    Corner,
+}
+
 /// Undirected edges of a polygon mesh and their incidences, numbered in first-seen order
 /// (deterministic for a given face list).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -65,6 +76,17 @@ impl Adjacency {
     /// more faces) edge.
     pub fn is_sharp(&self, e: u32) -> bool {
         self.edge_faces[e as usize].len() != 2
+    }
+
+    /// How Catmull-Clark treats vertex `v` (boundary and non-manifold edges are sharp creases).
+    pub fn vertex_rule(&self, v: u32) -> VertexRule {
+        let edges = &self.vertex_edges[v as usize];
+        let mut sharp = edges.iter().copied().filter(|&e| self.is_sharp(e));
+        match (sharp.next(), sharp.next(), sharp.next()) {
+            (None, _, _) | (Some(_), None, _) if !edges.is_empty() => VertexRule::Smooth,
+            (Some(a), Some(b), None) => VertexRule::Crease(self.other(a, v), self.other(b, v)),
+            _ => VertexRule::Corner,
+        }
     }
 
     /// The first edge with other than two faces, as `(a, b, face count)`; `None` for a closed

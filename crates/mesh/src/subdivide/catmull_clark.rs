@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::adjacency::Adjacency;
+use super::adjacency::{Adjacency, VertexRule};
 use crate::PolyMesh;
 
 /// `levels` Catmull-Clark steps of `mesh` (any polygons; the result is all quads after one
@@ -64,10 +64,9 @@ pub fn catmull_clark_step(mesh: &PolyMesh) -> PolyMesh {
 fn vertex_point(mesh: &PolyMesh, adj: &Adjacency, face_points: &[DVec3], v: u32) -> DVec3 {
     let p = &mesh.positions;
     let pv = p[v as usize];
-    let edges = &adj.vertex_edges[v as usize];
-    let sharp: Vec<u32> = edges.iter().copied().filter(|&e| adj.is_sharp(e)).collect();
-    match sharp.len() {
-        0 | 1 if !edges.is_empty() => {
+    match adj.vertex_rule(v) {
+        VertexRule::Smooth => {
+            let edges = &adj.vertex_edges[v as usize];
             let n = edges.len() as f64;
             let faces = &adj.vertex_faces[v as usize];
             let q = faces
@@ -82,10 +81,9 @@ fn vertex_point(mesh: &PolyMesh, adj: &Adjacency, face_points: &[DVec3], v: u32)
                 / n;
             (q + 2.0 * r + (n - 3.0) * pv) / n
         }
-        2 => {
-            let (a, b) = (adj.other(sharp[0], v), adj.other(sharp[1], v));
+        VertexRule::Crease(a, b) => {
             (p[a as usize] + 6.0 * pv + p[b as usize]) / 8.0
         }
-        _ => pv,
+        VertexRule::Corner => pv,
     }
 }

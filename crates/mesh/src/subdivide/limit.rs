@@ -3,7 +3,7 @@
 
 use glam::DVec3;
 
-use super::adjacency::Adjacency;
+use super::adjacency::{Adjacency, VertexRule};
 use super::catmull_clark::{catmull_clark, catmull_clark_step};
 use crate::PolyMesh;
 
@@ -22,10 +22,9 @@ pub fn limit_positions(mesh: &PolyMesh) -> Vec<DVec3> {
     (0..p.len() as u32)
         .map(|v| {
             let pv = p[v as usize];
-            let edges = &adj.vertex_edges[v as usize];
-            let sharp: Vec<u32> = edges.iter().copied().filter(|&e| adj.is_sharp(e)).collect();
-            match sharp.len() {
-                0 | 1 if !edges.is_empty() => {
+            match adj.vertex_rule(v) {
+                VertexRule::Smooth => {
+                    let edges = &adj.vertex_edges[v as usize];
                     let n = edges.len() as f64;
                     let e_sum: DVec3 = edges.iter().map(|&e| p[adj.other(e, v) as usize]).sum();
                     let d_sum: DVec3 = adj.vertex_faces[v as usize]
@@ -38,11 +37,10 @@ pub fn limit_positions(mesh: &PolyMesh) -> Vec<DVec3> {
                         .sum();
                     (n * n * pv + 4.0 * e_sum + d_sum) / (n * (n + 5.0))
                 }
-                2 => {
-                    let (a, b) = (adj.other(sharp[0], v), adj.other(sharp[1], v));
+                VertexRule::Crease(a, b) => {
                     (p[a as usize] + 4.0 * pv + p[b as usize]) / 6.0
                 }
-                _ => pv,
+                VertexRule::Corner => pv,
             }
         })
         .collect()

@@ -10,7 +10,7 @@ mod limit;
 mod patch;
 
 pub use acc::{acc_patches, AccPatches};
-pub use adjacency::Adjacency;
+pub use adjacency::{Adjacency, VertexRule};
 pub use catmull_clark::{catmull_clark, catmull_clark_step};
 pub use crease::max_crease_angle_deg;
 pub use limit::{limit_positions, limit_surface};
