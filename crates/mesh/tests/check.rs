@@ -418,20 +418,18 @@ fn intersecting_cubes_are_found() {
     assert_eq!(apart.self_intersections.pairs, 0);
 }
 
+/// A right triangle in z = 0.
+const FLAT: [DVec3; 3] = [DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::new(0.0, 2.0, 0.0)];
+
+/// The self-intersection report of a mesh of [`FLAT`] and `other`.
+fn with_flat_triangle(other: [DVec3; 3]) -> medialcad_mesh::check::SelfIntersectionReport {
+    let m = TriMesh::new(FLAT.iter().chain(&other).copied().collect(), vec![[0, 1, 2], [3, 4, 5]]);
+    repair(&m).1.self_intersections
+}
+
 #[test]
 fn crossing_and_coplanar_triangles() {
-    let flat = [
-        DVec3::ZERO,
-        DVec3::new(2.0, 0.0, 0.0),
-        DVec3::new(0.0, 2.0, 0.0),
-    ];
-    let pair = |other: [DVec3; 3]| {
-        let m = TriMesh::new(
-            flat.iter().chain(&other).copied().collect(),
-            vec![[0, 1, 2], [3, 4, 5]],
-        );
-        repair(&m).1.self_intersections
-    };
+    let pair = with_flat_triangle;
     // A vertical triangle in x = 0.5 crossing z = 0 along y in [0.2, 1.0], inside the flat one.
     let upright = [
         DVec3::new(0.5, 0.2, -1.0),
@@ -445,9 +443,9 @@ fn crossing_and_coplanar_triangles() {
         .unwrap()
         .location
         .abs_diff_eq(DVec3::new(0.5, 0.6, 0.0), 1e-12));
-    let overlapping = flat.map(|p| p + DVec3::new(0.5, 0.5, 0.0));
+    let overlapping = FLAT.map(|p| p + DVec3::new(0.5, 0.5, 0.0));
     assert_eq!(pair(overlapping).pairs, 1);
-    assert_eq!(pair(flat.map(|p| p + DVec3::new(0.5, 0.5, 1e-3))).pairs, 0);
+    assert_eq!(pair(FLAT.map(|p| p + DVec3::new(0.5, 0.5, 1e-3))).pairs, 0);
     assert_eq!(
         pair(upright.map(|p| p + DVec3::new(0.0, 0.0, 1.5))).pairs,
         0
@@ -456,18 +454,7 @@ fn crossing_and_coplanar_triangles() {
 
 #[test]
 fn triangles_touching_on_both_boundaries_do_not_count() {
-    let flat = [
-        DVec3::ZERO,
-        DVec3::new(2.0, 0.0, 0.0),
-        DVec3::new(0.0, 2.0, 0.0),
-    ];
-    let pair = |other: [DVec3; 3]| {
-        let m = TriMesh::new(
-            flat.iter().chain(&other).copied().collect(),
-            vec![[0, 1, 2], [3, 4, 5]],
-        );
-        repair(&m).1.self_intersections.pairs
-    };
+    let pair = |other: [DVec3; 3]| with_flat_triangle(other).pairs;
     let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
     // Coplanar, across the edge y = 0, sharing part of it.
     assert_eq!(
