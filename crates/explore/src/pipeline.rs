@@ -84,6 +84,8 @@ pub struct ReconstructOptions {
 #[derive(Debug, Clone)]
 pub struct Reconstruction {
     pub medial: MedialResult,
+    /// The cage before edits (what optimization and sweeps edit).
+    pub base_cage: Cage,
     /// The cage after edits.
     pub cage: Cage,
     pub solid: Solid,
@@ -109,13 +111,20 @@ pub fn make_cage(medial: &MedialMesh, surface: &TriMesh, options: &ReconstructOp
 /// Medial axis -> cage -> edits -> solid of a prepared surface.
 pub fn reconstruct(surface: &PreparedSurface, options: &ReconstructOptions, progress: &dyn Progress) -> Result<Reconstruction, ExploreError> {
     let medial = medial_axis(&surface.remeshed, &options.medial, progress)?;
-    let cage = make_cage(&medial.medial, &surface.remeshed, options, progress)?;
-    let (cage, solid_options) = apply_edits(&cage, &options.solid, &options.edits)?;
+    let base_cage = make_cage(&medial.medial, &surface.remeshed, options, progress)?;
     progress.begin("solid", None);
+    let (cage, solid, limit) = edited_solid(&base_cage, &options.solid, &options.edits)?;
+    progress.end();
+    Ok(Reconstruction { medial, base_cage, cage, solid, limit })
+}
+
+/// Edits -> dilation and rims -> Catmull-Clark solid of a cage (paper sections 3.4 and 4):
+/// the edited cage, the solid and its triangulated limit surface.
+pub fn edited_solid(base_cage: &Cage, options: &SolidOptions, edits: &Edits) -> Result<(Cage, Solid, TriMesh), ExploreError> {
+    let (cage, solid_options) = apply_edits(base_cage, options, edits)?;
     let solid = build_solid(&cage, &solid_options)?;
     let limit = solid.limit_surface().triangulate();
-    progress.end();
-    Ok(Reconstruction { medial, cage, solid, limit })
+    Ok((cage, solid, limit))
 }
 
 /// Figures of a written reconstruction (`summary.json`).
