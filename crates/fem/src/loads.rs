@@ -239,9 +239,7 @@ pub fn torque(
 }
 
 /// Force `force` and moment `moment` acting at `point`, carried to the faces by an averaging
-/// (RBE3-like) coupling: the force is spread by nodal area weights, the moment about the weighted
-/// centroid (including that of the force) by weights times distance, so that the nodal forces have
-/// exactly the resultant `force` and the moment `moment` about `point`.
+/// (RBE3-like) coupling with nodal area weights (see [`remote_forces`]).
 pub fn remote(
     mesh: &BodyMesh,
     faces: &[usize],
@@ -250,14 +248,37 @@ pub fn remote(
     moment: DVec3,
 ) -> Result<Vec<f64>, FemError> {
     let weights = nodal_weights(mesh, faces);
-    let total: f64 = weights.iter().map(|w| w.1).sum();
-    let c = weighted_centroid(mesh, &weights);
-    let moment_at_c = moment + (point - c).cross(force);
-    let r = |n: u32| mesh.mesh.nodes[n as usize] - c;
-    let inertia: DMat3 = weights
+    let points: Vec<(DVec3, f64)> = weights
         .iter()
-        .map(|&(n, w)| {
-            let d = r(n);
+        .map(|&(n, w)| (mesh.mesh.nodes[n as usize], w))
+        .collect();
+    let forces = remote_forces(&points, point, force, moment)?;
+    let mut f = vec![0.0; 3 * mesh.mesh.nodes.len()];
+    for (&(n, _), fi) in weights.iter().zip(&forces) {
+        for k in 0..3 {
+            f[3 * n as usize + k] = fi[k];
+        }
+    }
+    Ok(f)
+}
+
+/// The averaging (RBE3-like) coupling of a force `force` and moment `moment` at `point` to
+/// weighted points `(position, weight)`: the force is spread by the weights, the moment about
+/// the weighted centroid (including that of the force) by weights times distance, so that the
+/// returned point forces have exactly the resultant `force` and the moment `moment` about `point`.
+pub fn remote_forces(
+    points: &[(DVec3, f64)],
+    point: DVec3,
+    force: DVec3,
+    moment: DVec3,
+) -> Result<Vec<DVec3>, FemError> {
+    let total: f64 = points.iter().map(|p| p.1).sum();
+    let c = points.iter().map(|&(x, w)| w * x).sum::<DVec3>() / total;
+    let moment_at_c = moment + (point - c).cross(force);
+    let inertia: DMat3 = points
+        .iter()
+        .map(|&(x, w)| {
+            let d = x - c;
             w * (DMat3::from_diagonal(DVec3::splat(d.length_squared())) - outer(d, d))
         })
         .fold(DMat3::ZERO, |acc, m| acc + m);
@@ -269,14 +290,10 @@ pub fn remote(
         ));
     }
     let rotation = inertia.inverse() * moment_at_c;
-    let mut f = vec![0.0; 3 * mesh.mesh.nodes.len()];
-    for &(n, w) in &weights {
-        let fi = w / total * force + w * rotation.cross(r(n));
-        for k in 0..3 {
-            f[3 * n as usize + k] = fi[k];
-        }
-    }
-    Ok(f)
+    Ok(points
+        .iter()
+        .map(|&(x, w)| w / total * force + w * rotation.cross(x - c))
+        .collect())
 }
 
 /// Outer product a b^T.
