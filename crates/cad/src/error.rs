@@ -15,6 +15,9 @@ pub enum CadError {
     /// The two patches on an edge have different boundary curves (an internal error).
     #[error("patches disagree on the boundary curve of edge ({0}, {1})")]
     NotWatertight(u32, u32),
+    /// A body to write as a planar B-rep is not a closed, consistently oriented 2-manifold.
+    #[error("not a closed manifold body: {0}")]
+    NotClosed(String),
     /// The STEP file cannot be written.
     #[error("cannot write {path}: {source}")]
     Write {

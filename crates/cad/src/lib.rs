@@ -8,4 +8,4 @@ mod step;
 
 pub use error::CadError;
 pub use export::{write_control_obj, write_limit_stl};
-pub use step::{step_text, write_step, StepOptions, StepSchema, StepSummary};
+pub use step::{step_text, write_step, write_step_with_bodies, StepOptions, StepSchema, StepSummary};

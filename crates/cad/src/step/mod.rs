@@ -4,12 +4,13 @@
 
 mod brep;
 mod header;
+mod polyhedral;
 mod text;
 
 use std::path::Path;
 
 use medialcad_mesh::subdivide::{acc_patches, catmull_clark, max_crease_angle_deg, regular_patch};
-use medialcad_mesh::PolyMesh;
+use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::CadError;
 
@@ -61,12 +62,14 @@ pub struct StepSummary {
     pub exact_faces: usize,
     /// The worst normal jump across patch edges, in degrees (at extraordinary vertices).
     pub max_crease_angle_deg: f64,
+    /// Planar faces of the extra (non-design) solids.
+    pub planar_faces: usize,
 }
 
 /// The STEP file text of the closed quad control mesh `control` (deterministic: the same mesh
 /// and options give the same bytes).
 pub fn step_text(control: &PolyMesh, options: &StepOptions) -> Result<String, CadError> {
-    Ok(build(control, options)?.0)
+    Ok(build(control, &[], options)?.0)
 }
 
 /// Write the STEP file of `control` to `path`, atomically; returns what it holds.
@@ -75,8 +78,21 @@ pub fn write_step(
     control: &PolyMesh,
     options: &StepOptions,
 ) -> Result<StepSummary, CadError> {
+    write_step_with_bodies(path, control, &[], options)
+}
+
+/// Write the STEP file of `control` together with the closed triangle meshes `bodies` (name,
+/// mesh; e.g. the non-design regions of paper section 3.4.1) as further solids of the same
+/// file, each an exact planar B-rep (coplanar facets merged into PLANE faces). A B-rep union is
+/// not made: the solids touch or overlap as the meshes do.
+pub fn write_step_with_bodies(
+    path: impl AsRef<Path>,
+    control: &PolyMesh,
+    bodies: &[(String, TriMesh)],
+    options: &StepOptions,
+) -> Result<StepSummary, CadError> {
     let path = path.as_ref();
-    let (text, summary) = build(control, options)?;
+    let (text, summary) = build(control, bodies, options)?;
     medialcad_mesh::atomic::write_atomic(path, |w| w.write_all(text.as_bytes())).map_err(
         |source| CadError::Write {
             path: path.to_path_buf(),
@@ -87,14 +103,24 @@ pub fn write_step(
 }
 
 /// The file text and its summary.
-fn build(control: &PolyMesh, options: &StepOptions) -> Result<(String, StepSummary), CadError> {
+fn build(
+    control: &PolyMesh,
+    bodies: &[(String, TriMesh)],
+    options: &StepOptions,
+) -> Result<(String, StepSummary), CadError> {
     if let Some(v) = control.positions.iter().position(|p| !p.is_finite()) {
         return Err(CadError::NonFinite(v));
     }
     let fine = catmull_clark(control, options.presubdivide);
     let acc = acc_patches(&fine)?;
     let mut out = text::Entities::default();
-    let (solids, vertices) = brep::write_brep(&fine, &acc, &options.name, &mut out)?;
+    let (mut solids, vertices) = brep::write_brep(&fine, &acc, &options.name, &mut out)?;
+    let mut planar_faces = 0;
+    for (name, mesh) in bodies {
+        let (solid, faces) = polyhedral::write_polyhedron(mesh, name, &mut out)?;
+        solids.push(solid);
+        planar_faces += faces;
+    }
     header::write_context(&mut out, &solids, options);
     let summary = StepSummary {
         faces: fine.faces.len(),
@@ -105,6 +131,7 @@ fn build(control: &PolyMesh, options: &StepOptions) -> Result<(String, StepSumma
             .filter(|&f| regular_patch(&fine, &acc.adjacency, f).is_some())
             .count(),
         max_crease_angle_deg: max_crease_angle_deg(&fine, &acc),
+        planar_faces,
     };
     Ok((out.file(options), summary))
 }
