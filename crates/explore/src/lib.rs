@@ -3,11 +3,13 @@
 
 pub mod containment;
 pub mod error;
+pub mod optimize;
 pub mod pictures;
 pub mod pipeline;
 pub mod report;
 pub mod run;
 pub mod study;
+pub mod sweep;
 
 pub use error::ExploreError;
 pub use run::{run_study, StudyReport};

@@ -42,7 +42,12 @@ pub fn study_pictures(dir: &Path, proposal: &TriMesh, result: &Reconstruction, r
     out.push(("Reconstruction (Catmull-Clark limit surface)".to_string(), picture(dir, "reconstruction.png", grey(&result.limit))?));
 
     let cases: Vec<String> = rows.iter().filter(|r| r.model == "proposal").map(|r| r.load_case.clone()).collect();
-    let models: Vec<String> = ["proposal", "reconstruction"].iter().map(|s| s.to_string()).collect();
+    let mut models: Vec<String> = Vec::new();
+    for r in rows {
+        if !models.contains(&r.model) {
+            models.push(r.model.clone());
+        }
+    }
     let values: Vec<Vec<f64>> = cases
         .iter()
         .map(|case| models.iter().map(|m| rows.iter().find(|r| &r.model == m && &r.load_case == case).map_or(f64::NAN, |r| r.k)).collect())

@@ -9,6 +9,7 @@ use std::time::Instant;
 use glam::DVec3;
 use medialcad_cage::CageSize;
 use medialcad_fem::output::CaseResult;
+use medialcad_fem::model::FeModel;
 use medialcad_fem::run::run_fe;
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::geometry::TriangleBvh;
@@ -56,7 +57,7 @@ pub struct StudyReport {
 }
 
 /// Grid cells used to measure the volume outside the design space.
-const CONTAINMENT_SAMPLES: usize = 400_000;
+pub(crate) const CONTAINMENT_SAMPLES: usize = 400_000;
 
 /// The design space as a shape and its volume.
 fn design_space(study: &LoadedStudy) -> Result<(SpaceShape, f64), ExploreError> {
@@ -86,7 +87,7 @@ fn read_proposal(study: &LoadedStudy) -> Result<TriMesh, ExploreError> {
 }
 
 /// The table rows of one FE run of one model.
-fn rows(model: &str, cases: &[CaseResult], space_volume: f64, contained: &Containment, reference: Option<&[TableRow]>) -> Vec<TableRow> {
+pub(crate) fn rows(model: &str, cases: &[CaseResult], space_volume: f64, contained: &Containment, reference: Option<&[TableRow]>) -> Vec<TableRow> {
     cases
         .iter()
         .enumerate()
@@ -132,11 +133,8 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
         .target_size
         .unwrap_or_else(|| default_target_size(&[("design".to_string(), surface.repaired.clone())]));
     let fe = |name: &str, mesh: &TriMesh| -> Result<Vec<CaseResult>, ExploreError> {
-        let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
-        let fe_surface = isotropic_remesh(mesh, &remesh)?.mesh;
-        let report = run_fe(&study.fe_model, &[("design".to_string(), fe_surface)], &dir.join(format!("fe_{name}")), progress)
-            .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))?;
-        Ok(report.cases)
+        part_fe(&study.fe_model, mesh, element_size, &dir.join(format!("fe_{name}")), progress)
+            .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))
     };
     progress.begin("containment", None);
     let proposal_containment = containment(&surface.repaired, &space, CONTAINMENT_SAMPLES);
@@ -144,13 +142,18 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     progress.end();
     let proposal = rows("proposal", &fe("proposal", &surface.repaired)?, space_volume, &proposal_containment, None);
     let reconstruction = rows("reconstruction", &fe("reconstruction", &result.limit)?, space_volume, &reconstruction_containment, Some(&proposal));
-    let all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
+    let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
+    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, reconstruction: &result, options: &options, element_size, rows: &all };
+    let extras = crate::optimize::study_extras(&context, progress)?;
+    all.extend(extras.iter().flat_map(|e| e.rows.clone()));
 
     progress.begin("report", None);
     write_table_csv(&dir.join("table.csv"), &all)?;
-    let markdown = table_markdown(study, &all, space_volume, &summary);
+    let mut markdown = table_markdown(study, &all, space_volume, &summary);
+    extras.iter().for_each(|e| markdown.push_str(&e.markdown));
     write_text(&dir.join("table.md"), &markdown)?;
-    let figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
+    let mut figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
+    figures.extend(extras.into_iter().flat_map(|e| e.figures));
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
     let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, time_s: start.elapsed().as_secs_f64() };
@@ -158,12 +161,20 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     Ok(report)
 }
 
+/// FE of one part at the study's element size (remeshed to it first, so that every part is
+/// meshed at the same resolution): the results per load case, written into `out_dir`.
+pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<Vec<CaseResult>, ExploreError> {
+    let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
+    let fe_surface = isotropic_remesh(mesh, &remesh)?.mesh;
+    Ok(run_fe(model, &[("design".to_string(), fe_surface)], out_dir, progress)?.cases)
+}
+
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.
-fn number(x: f64) -> String {
+pub(crate) fn number(x: f64) -> String {
     format!("{x:.9e}")
 }
 
-fn write_text(path: &Path, text: &str) -> Result<(), ExploreError> {
+pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), ExploreError> {
     medialcad_mesh::atomic::write_atomic(path, |w| w.write_all(text.as_bytes()))
         .map_err(|e| ExploreError::Input(format!("cannot write {}: {e}", path.display())))
 }

@@ -27,6 +27,12 @@ pub struct Study {
     /// Reconstruction settings.
     #[serde(default)]
     pub reconstruction: ReconstructionSpec,
+    /// `[optimization]`: bounded variables of the cage, objective, constraints (crate::optimize).
+    #[serde(default)]
+    pub optimization: Option<crate::optimize::OptimizationSpec>,
+    /// `[sweep]`: variants over one or two parameters (crate::sweep).
+    #[serde(default)]
+    pub sweep: Option<crate::sweep::SweepSpec>,
 }
 
 /// How the proposal is reconstructed (paper sections 3.3 to 4).
@@ -129,6 +135,10 @@ pub fn load_study(path: &Path) -> Result<LoadedStudy, ExploreError> {
         if (0..3).any(|i| !(min[i] < max[i])) {
             return Err(err(format!("design_space: box min {min:?} must be below max {max:?}")));
         }
+    }
+    let checks = [study.optimization.as_ref().map(|o| o.validate()), study.sweep.as_ref().map(|s| s.validate())];
+    if let Some(message) = checks.into_iter().flatten().find_map(Result::err) {
+        return Err(err(message));
     }
     let fe_model = medialcad_fem::model::load_model(&study.fe.model)?;
     let name = study

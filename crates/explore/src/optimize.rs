@@ -1,0 +1,431 @@
+//! Optimization of a reconstruction in a study (issue 6; paper section 5 tunes radius groups by
+//! hand): radius-group scale factors, rim scales and dilation factors as bounded variables of the
+//! fixed cage (medial axis and cage are computed once), minimising the key figure k = c V summed
+//! over the load cases or the worst k ratio against the proposal, subject to the design-space
+//! containment (and optionally V at most the proposal's), by Nelder-Mead with an augmented
+//! Lagrangian ([`minimize`]). Writes `optimization.csv`, `convergence.png`, the best design under
+//! `optimized/` with the edits file that reproduces it, and the `optimized` table rows.
+
+pub mod design;
+pub mod minimize;
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicUsize;
+use std::sync::Mutex;
+use std::time::Instant;
+
+use medialcad_fem::output::CaseResult;
+use medialcad_mesh::progress::Progress;
+use medialcad_viz::plot::{line_plot, Series};
+use serde::{Deserialize, Serialize};
+
+use crate::containment::{containment, SpaceShape};
+use crate::pipeline::{write_reconstruction, PreparedSurface, ReconstructOptions, Reconstruction};
+use crate::run::{number, part_fe, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
+use crate::study::LoadedStudy;
+use crate::ExploreError;
+use design::{CoarseFe, Designer, Measured, ParameterKind, Target};
+use minimize::{minimize, MinimizeOptions, Problem};
+
+/// The optimization method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+pub enum Method {
+    /// argmin's Nelder-Mead on sigmoid-mapped variables in an augmented Lagrangian loop.
+    #[default]
+    #[serde(rename = "nelder-mead")]
+    NelderMead,
+}
+
+/// What is minimised.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// The sum over the load cases of k = c V, divided by the proposal's sum.
+    #[default]
+    SumK,
+    /// The largest k ratio (reconstruction / proposal) over the load cases.
+    WorstRatio,
+}
+
+/// One bounded variable: a parameter of some cage groups with its range.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Variable {
+    pub kind: ParameterKind,
+    /// A group name, a glob (`*`, `?`) or "all".
+    #[serde(default = "all_groups")]
+    pub groups: String,
+    pub min: f64,
+    pub max: f64,
+    /// Start value (default: the current setting, clamped to the bounds; radius scales 1).
+    pub start: Option<f64>,
+}
+
+fn all_groups() -> String {
+    "all".into()
+}
+
+impl Variable {
+    /// The parameter it sets.
+    pub fn target(&self) -> Target {
+        Target { kind: self.kind, groups: self.groups.clone() }
+    }
+}
+
+/// The `[optimization]` table of a study file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizationSpec {
+    #[serde(default)]
+    pub method: Method,
+    #[serde(default)]
+    pub objective: Objective,
+    /// `[[optimization.variable]]` tables.
+    #[serde(rename = "variable")]
+    pub variables: Vec<Variable>,
+    /// Distinct design evaluations at most (each is solid, FE and containment).
+    #[serde(default = "default_evaluations")]
+    pub max_evaluations: usize,
+    /// Largest allowed volume outside the design space, as a fraction of V.
+    #[serde(default = "default_outside")]
+    pub outside_tolerance: f64,
+    /// Also require V at most the proposal's volume.
+    #[serde(default)]
+    pub volume_at_most_proposal: bool,
+    /// FE settings of the evaluations (the best design is rerun at the study's settings).
+    #[serde(default)]
+    pub fe: CoarseFe,
+    /// Evaluations run at once (the initial simplices).
+    #[serde(default = "default_parallel")]
+    pub parallel_evaluations: usize,
+}
+
+fn default_evaluations() -> usize {
+    30
+}
+
+fn default_outside() -> f64 {
+    0.005
+}
+
+fn default_parallel() -> usize {
+    2
+}
+
+impl OptimizationSpec {
+    /// Checks the settings without geometry; the message names the offending key.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.variables.is_empty() {
+            return Err("optimization: give at least one [[optimization.variable]]".into());
+        }
+        for v in &self.variables {
+            let label = v.target().label();
+            if !(v.min.is_finite() && v.max.is_finite() && v.min > 0.0 && v.min < v.max) {
+                return Err(format!("optimization variable {label}: need 0 < min < max, got {} and {}", v.min, v.max));
+            }
+            if let Some(s) = v.start.filter(|s| !(v.min..=v.max).contains(s)) {
+                return Err(format!("optimization variable {label}: start {s} lies outside [{}, {}]", v.min, v.max));
+            }
+        }
+        if self.max_evaluations < self.variables.len() + 1 {
+            return Err(format!("optimization: max_evaluations must be at least {} (one simplex)", self.variables.len() + 1));
+        }
+        if !(self.outside_tolerance > 0.0 && self.outside_tolerance < 1.0) {
+            return Err(format!("optimization: outside_tolerance must lie in (0, 1), got {}", self.outside_tolerance));
+        }
+        if self.parallel_evaluations == 0 {
+            return Err("optimization: parallel_evaluations must be at least 1".into());
+        }
+        check_coarse(&self.fe, "optimization")
+    }
+}
+
+/// Checks evaluation FE settings (`what`: the table for the message).
+pub(crate) fn check_coarse(fe: &CoarseFe, what: &str) -> Result<(), String> {
+    match fe.element_size {
+        Some(h) if !(h.is_finite() && h > 0.0) => Err(format!("{what}: fe.element_size must be positive, got {h}")),
+        _ => Ok(()),
+    }
+}
+
+/// What optimization and sweeps need of a study run: the study, its folder, the design space,
+/// the prepared proposal, the reconstruction (fixed cage), its options, the FE element size and
+/// the table rows so far (the proposal's first).
+pub struct StudyContext<'a> {
+    pub study: &'a LoadedStudy,
+    pub dir: &'a Path,
+    pub space: &'a SpaceShape,
+    pub space_volume: f64,
+    pub surface: &'a PreparedSurface,
+    pub reconstruction: &'a Reconstruction,
+    pub options: &'a ReconstructOptions,
+    pub element_size: f64,
+    pub rows: &'a [TableRow],
+}
+
+impl StudyContext<'_> {
+    /// The proposal's table rows.
+    pub fn proposal_rows(&self) -> Vec<TableRow> {
+        self.rows.iter().filter(|r| r.model == "proposal").cloned().collect()
+    }
+
+    /// A designer for `targets` with FE settings `fe`; FE scratch output goes to `scratch`.
+    pub fn designer<'b>(&'b self, targets: &'b [Target], fe: &CoarseFe, scratch: PathBuf) -> Result<Designer<'b>, ExploreError> {
+        for t in targets {
+            t.select(&self.reconstruction.base_cage.mesh.group_names)?;
+        }
+        let (model, element_size) = fe.apply(&self.study.fe_model, self.element_size);
+        Ok(Designer {
+            cage: &self.reconstruction.base_cage,
+            solid: &self.options.solid,
+            edits: &self.options.edits,
+            targets,
+            model,
+            element_size,
+            space: self.space,
+            containment_samples: CONTAINMENT_SAMPLES,
+            scratch,
+            counter: AtomicUsize::new(0),
+        })
+    }
+
+    /// k per load case of the proposal at the FE settings `fe` (the study's rows when they are
+    /// the study's own settings).
+    pub fn reference_k(&self, designer: &Designer, fe: &CoarseFe) -> Result<Vec<f64>, ExploreError> {
+        if fe.is_full() {
+            return Ok(self.proposal_rows().iter().map(|r| r.k).collect());
+        }
+        let out = designer.scratch.join("proposal");
+        let cases = part_fe(&designer.model, &self.surface.repaired, designer.element_size, &out, &medialcad_mesh::progress::NoProgress);
+        let _ = std::fs::remove_dir_all(&out);
+        Ok(cases?.iter().map(|c| c.k).collect())
+    }
+
+    /// Exports a design (STEP, STL, OBJ and the reproducing edits file into `dir/NAME/`), reruns
+    /// its FE at the study's settings and returns its table rows as model `model`.
+    pub fn export(&self, designer: &Designer, values: &[f64], name: &str, model: &str, progress: &dyn Progress) -> Result<Vec<TableRow>, ExploreError> {
+        let built = designer.build(values)?;
+        let out = self.dir.join(name);
+        let result = Reconstruction {
+            medial: self.reconstruction.medial.clone(),
+            base_cage: self.reconstruction.base_cage.clone(),
+            cage: built.cage,
+            solid: built.solid,
+            limit: built.limit,
+        };
+        write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
+        let parameter_edits: Vec<_> = designer.edits_for(values)?.edits.split_off(self.options.edits.edits.len());
+        let header = format!(
+            "# Edits of the {model} design of study {}; reproduces it with\n#   medialcad reconstruct {} --edits {}/edits.toml{}\n",
+            self.study.name,
+            self.study.study.proposal.file.display(),
+            out.display(),
+            self.study.study.reconstruction.faces.map_or(String::new(), |n| format!(" --faces {n}"))
+        );
+        let text = design::edits_toml(&header, &self.reconstruction.base_cage, &self.options.solid, self.study.study.reconstruction.edits.as_deref(), &parameter_edits)?;
+        write_text(&out.join("edits.toml"), &text)?;
+        let cases = part_fe(&self.study.fe_model, &result.limit, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
+            .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
+        let contained = containment(&result.limit, self.space, CONTAINMENT_SAMPLES);
+        Ok(rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())))
+    }
+}
+
+/// What optimization or a sweep adds to the report: table rows, Markdown, figures.
+#[derive(Debug, Clone, Default)]
+pub struct ReportPart {
+    pub rows: Vec<TableRow>,
+    pub markdown: String,
+    pub figures: Vec<(String, PathBuf)>,
+}
+
+/// The optimization and sweep parts of a study, as its file asks.
+pub fn study_extras(context: &StudyContext, progress: &dyn Progress) -> Result<Vec<ReportPart>, ExploreError> {
+    let mut parts = Vec::new();
+    if let Some(spec) = &context.study.study.optimization {
+        parts.push(run_optimization(context, spec, progress)?);
+    }
+    if let Some(spec) = &context.study.study.sweep {
+        parts.push(crate::sweep::run_sweep(context, spec, progress)?);
+    }
+    Ok(parts)
+}
+
+/// The study as a [`Problem`]: normalised objective and constraints g = outside / tolerance - 1
+/// and, optionally, 100 (V / V_proposal - 1).
+struct StudyProblem<'a> {
+    designer: &'a Designer<'a>,
+    reference_k: Vec<f64>,
+    objective: Objective,
+    outside_tolerance: f64,
+    volume_limit: Option<f64>,
+    measured: Mutex<BTreeMap<Vec<u64>, (Measured, f64)>>,
+}
+
+impl StudyProblem<'_> {
+    fn objective_of(&self, cases: &[CaseResult]) -> f64 {
+        let k: Vec<f64> = cases.iter().map(|c| c.k).collect();
+        match self.objective {
+            Objective::SumK => k.iter().sum::<f64>() / self.reference_k.iter().sum::<f64>(),
+            Objective::WorstRatio => k.iter().zip(&self.reference_k).map(|(k, r)| k / r).fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    fn constraints_of(&self, m: &Measured) -> Vec<f64> {
+        let mut g = vec![m.containment.outside_fraction / self.outside_tolerance - 1.0];
+        if let Some(v) = self.volume_limit {
+            g.push(100.0 * (m.volume / v - 1.0));
+        }
+        g
+    }
+}
+
+fn bits(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+impl Problem for StudyProblem<'_> {
+    fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)> {
+        let start = Instant::now();
+        let m = self.designer.evaluate(x).ok()?;
+        let value = (self.objective_of(&m.cases), self.constraints_of(&m));
+        if let Ok(mut map) = self.measured.lock() {
+            map.insert(bits(x), (m, start.elapsed().as_secs_f64()));
+        }
+        Some(value)
+    }
+}
+
+/// Timings of an optimization run (`optimization.json`; not part of the byte-identical outputs).
+#[derive(Debug, Clone, Serialize)]
+struct Timings {
+    evaluations: usize,
+    parallel_evaluations: usize,
+    optimization_wall_s: f64,
+    mean_evaluation_s: f64,
+    evaluation_s: Vec<f64>,
+    export_and_full_fe_s: f64,
+}
+
+/// Runs `[optimization]` (see the module docs) and returns its report part.
+pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progress: &dyn Progress) -> Result<ReportPart, ExploreError> {
+    let targets: Vec<Target> = spec.variables.iter().map(Variable::target).collect();
+    let scratch = context.dir.join("optimization_scratch");
+    let designer = context.designer(&targets, &spec.fe, scratch.clone())?;
+    let start_time = Instant::now();
+    progress.begin("optimization", Some(spec.max_evaluations as u64));
+    let reference_k = context.reference_k(&designer, &spec.fe)?;
+    let mut start = Vec::new();
+    for (v, t) in spec.variables.iter().zip(&targets) {
+        let current = t.current(&context.reconstruction.base_cage, &context.options.solid, &context.options.edits)?;
+        start.push(v.start.unwrap_or(current).clamp(v.min, v.max));
+    }
+    let problem = StudyProblem {
+        designer: &designer,
+        reference_k,
+        objective: spec.objective,
+        outside_tolerance: spec.outside_tolerance,
+        volume_limit: spec.volume_at_most_proposal.then(|| context.surface.repaired.signed_volume()),
+        measured: Mutex::new(BTreeMap::new()),
+    };
+    let lower = spec.variables.iter().map(|v| v.min).collect();
+    let upper = spec.variables.iter().map(|v| v.max).collect();
+    let mut options = MinimizeOptions::new(lower, upper, start, spec.max_evaluations);
+    options.parallel = spec.parallel_evaluations;
+    let found = minimize(&problem, &options);
+    progress.advance(found.history.len() as u64);
+    progress.end();
+    let wall = start_time.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&scratch);
+
+    let measured = problem.measured.into_inner().unwrap_or_default();
+    let cases: Vec<String> = context.proposal_rows().iter().map(|r| r.load_case.clone()).collect();
+    let labels: Vec<String> = targets.iter().map(Target::label).collect();
+    let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible", labels.join(","));
+    cases.iter().for_each(|c| csv.push_str(&format!(",k_{c}")));
+    csv.push('\n');
+    let proposal_volume = context.surface.repaired.signed_volume();
+    let mut times = Vec::new();
+    for (i, e) in found.history.iter().enumerate() {
+        let mut fields = vec![i.to_string(), e.outer.to_string()];
+        fields.extend(e.x.iter().map(|&x| number(x)));
+        match (measured.get(&bits(&e.x)), &e.value) {
+            (Some((m, t)), Some((f, _))) => {
+                times.push(*t);
+                fields.extend([number(*f), number(m.containment.outside_fraction), number(m.volume / proposal_volume), (e.violation() <= 0.0).to_string()]);
+                fields.extend(m.cases.iter().map(|c| number(c.k)));
+            }
+            _ => fields.extend(std::iter::repeat_n("failed".to_string(), 4 + cases.len())),
+        }
+        csv.push_str(&fields.join(","));
+        csv.push('\n');
+    }
+    write_text(&context.dir.join("optimization.csv"), &csv)?;
+    let plot = convergence_plot(&found.history);
+    let plot_path = context.dir.join("convergence.png");
+    plot.write_png(&plot_path).map_err(|e| ExploreError::Input(e.to_string()))?;
+
+    let best = &found.history[found.best];
+    let export_start = Instant::now();
+    progress.begin("optimized design", None);
+    let rows = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
+    progress.end();
+    let timings = Timings {
+        evaluations: found.history.len(),
+        parallel_evaluations: spec.parallel_evaluations,
+        optimization_wall_s: wall,
+        mean_evaluation_s: times.iter().sum::<f64>() / times.len().max(1) as f64,
+        evaluation_s: times,
+        export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
+    };
+    crate::report::write_json(&context.dir.join("optimization.json"), &timings)?;
+
+    let mut md = String::new();
+    let _ = writeln!(md, "\n## Optimization\n");
+    let _ = writeln!(
+        md,
+        "Nelder-Mead (argmin) on sigmoid-mapped variables with an augmented Lagrangian; objective {:?} (1 = the proposal), outside volume at most {:.2} % of V{}; {} evaluations (at most {}), {:.1} s wall, {:.1} s per evaluation.\n",
+        spec.objective,
+        100.0 * spec.outside_tolerance,
+        if spec.volume_at_most_proposal { ", V at most the proposal's" } else { "" },
+        found.history.len(),
+        spec.max_evaluations,
+        wall,
+        timings.mean_evaluation_s
+    );
+    let _ = writeln!(md, "| variable | min | max | start | best |\n|---|---|---|---|---|");
+    for ((v, label), (s, b)) in spec.variables.iter().zip(&labels).zip(found.history[0].x.iter().zip(&best.x)) {
+        let _ = writeln!(md, "| {label} | {} | {} | {s:.4} | {b:.4} |", v.min, v.max);
+    }
+    let start_objective = found.history[0].value.as_ref().map_or(f64::NAN, |v| v.0);
+    let best_objective = best.value.as_ref().map_or(f64::NAN, |v| v.0);
+    let _ = writeln!(
+        md,
+        "\nObjective at the start {start_objective:.4}, best {best_objective:.4} (evaluation {}, {}); the best design is under `optimized/` with `optimized/edits.toml`.",
+        found.best,
+        if best.violation() <= 0.0 { "feasible" } else { "infeasible" }
+    );
+    Ok(ReportPart { rows, markdown: md, figures: vec![("Optimization: objective per evaluation and best feasible so far".into(), plot_path)] })
+}
+
+/// Objective per evaluation and the best feasible objective so far.
+fn convergence_plot(history: &[minimize::Evaluation]) -> medialcad_viz::Image {
+    let mut all = Vec::new();
+    let mut best = Vec::new();
+    let mut best_so_far = f64::INFINITY;
+    for (i, e) in history.iter().enumerate() {
+        if let Some((f, _)) = &e.value {
+            all.push((i as f64, *f));
+            if e.violation() <= 0.0 && *f < best_so_far {
+                best_so_far = *f;
+            }
+        }
+        if best_so_far.is_finite() {
+            best.push((i as f64, best_so_far));
+        }
+    }
+    let series = [Series { name: "objective".into(), points: all }, Series { name: "best feasible".into(), points: best }];
+    line_plot(&series, "Optimization convergence", "evaluation", "objective", false, (700, 420))
+}

@@ -1,0 +1,279 @@
+//! Bounded, inequality-constrained minimisation without derivatives: argmin's Nelder-Mead
+//! (Nelder and Mead 1965) on sigmoid-mapped variables inside a Powell-Hestenes-Rockafellar
+//! augmented Lagrangian outer loop (Nocedal and Wright 2006, section 17.4, with the
+//! max(0, .) form for inequalities). Every evaluation is cached by its parameter vector rounded
+//! to a grid; the points of each initial simplex are evaluated in parallel (rayon).
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use argmin::core::{CostFunction, Error as ArgminError, Executor};
+use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
+
+/// A problem: the objective and the constraints g_j (feasible when every g_j <= 0) at a point
+/// inside the bounds, or `None` when the point cannot be evaluated (then it counts as infeasible).
+pub trait Problem: Sync {
+    /// Objective and constraint values at `x`.
+    fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)>;
+}
+
+/// Settings of [`minimize`].
+#[derive(Debug, Clone)]
+pub struct MinimizeOptions {
+    /// Lower and upper bound of every variable (lower < upper).
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// Start point (clamped to 1 %..99 % of each range so that its sigmoid preimage is finite).
+    pub start: Vec<f64>,
+    /// Most distinct evaluations (cache hits are free).
+    pub max_evaluations: usize,
+    /// Evaluations run at once in a batch (1: serial).
+    pub parallel: usize,
+    /// Augmented-Lagrangian outer iterations at most.
+    pub outer_iterations: usize,
+    /// Edge of the initial simplex in the sigmoid preimage (1.0 moves a centred variable by 23 %
+    /// of its range).
+    pub initial_step: f64,
+    /// Initial penalty parameter rho.
+    pub penalty: f64,
+    /// Nelder-Mead stops when the standard deviation of its simplex's merits falls below this.
+    pub sd_tolerance: f64,
+    /// Cache grid: parameters are rounded to this fraction of their range before evaluation.
+    pub resolution: f64,
+}
+
+impl MinimizeOptions {
+    /// Defaults for the given bounds and start.
+    pub fn new(lower: Vec<f64>, upper: Vec<f64>, start: Vec<f64>, max_evaluations: usize) -> Self {
+        MinimizeOptions {
+            lower,
+            upper,
+            start,
+            max_evaluations,
+            parallel: 2,
+            outer_iterations: 6,
+            initial_step: 1.0,
+            penalty: 10.0,
+            sd_tolerance: 1e-5,
+            resolution: 1e-6,
+        }
+    }
+}
+
+/// One distinct evaluation, in evaluation order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The point (rounded to the cache grid).
+    pub x: Vec<f64>,
+    /// Outer iteration that asked for it (0-based).
+    pub outer: usize,
+    /// Objective and constraints, `None` when the evaluation failed.
+    pub value: Option<(f64, Vec<f64>)>,
+}
+
+impl Evaluation {
+    /// Largest constraint violation (0 when feasible, infinite when failed).
+    pub fn violation(&self) -> f64 {
+        self.value.as_ref().map_or(f64::INFINITY, |(_, g)| g.iter().fold(0.0, |m, &v| m.max(v)))
+    }
+}
+
+/// What [`minimize`] found.
+#[derive(Debug, Clone)]
+pub struct Minimum {
+    /// Every distinct evaluation in order (the rows of the convergence table).
+    pub history: Vec<Evaluation>,
+    /// Index into `history` of the best point: the feasible one with the lowest objective, or the
+    /// least infeasible one when none is feasible.
+    pub best: usize,
+    /// Final Lagrange multipliers.
+    pub multipliers: Vec<f64>,
+}
+
+/// The best of `history` (see [`Minimum::best`]); `None` when it is empty.
+pub fn best_index(history: &[Evaluation]) -> Option<usize> {
+    let key = |e: &Evaluation| {
+        let v = e.violation();
+        let f = e.value.as_ref().map_or(f64::INFINITY, |(f, _)| *f);
+        if v <= 0.0 {
+            (0.0, f)
+        } else {
+            (v, f)
+        }
+    };
+    (0..history.len()).min_by(|&a, &b| key(&history[a]).partial_cmp(&key(&history[b])).unwrap_or(std::cmp::Ordering::Equal))
+}
+
+/// Merit of a failed evaluation (larger than any sensible normalised merit).
+const FAILED_MERIT: f64 = 1e30;
+
+struct Search<'a, P: Problem> {
+    problem: &'a P,
+    options: &'a MinimizeOptions,
+    cache: Mutex<BTreeMap<Vec<i64>, usize>>,
+    history: Mutex<Vec<Evaluation>>,
+}
+
+impl<P: Problem> Search<'_, P> {
+    fn key(&self, x: &[f64]) -> Vec<i64> {
+        let o = self.options;
+        (0..x.len()).map(|i| ((x[i] - o.lower[i]) / (o.upper[i] - o.lower[i]) / o.resolution).round() as i64).collect()
+    }
+
+    fn point(&self, key: &[i64]) -> Vec<f64> {
+        let o = self.options;
+        (0..key.len()).map(|i| o.lower[i] + key[i] as f64 * o.resolution * (o.upper[i] - o.lower[i])).collect()
+    }
+
+    fn x_of(&self, z: &[f64]) -> Vec<f64> {
+        let o = self.options;
+        (0..z.len()).map(|i| o.lower[i] + (o.upper[i] - o.lower[i]) / (1.0 + (-z[i]).exp())).collect()
+    }
+
+    fn z_of(&self, x: &[f64]) -> Vec<f64> {
+        let o = self.options;
+        (0..x.len())
+            .map(|i| {
+                let t = ((x[i] - o.lower[i]) / (o.upper[i] - o.lower[i])).clamp(0.01, 0.99);
+                (t / (1.0 - t)).ln()
+            })
+            .collect()
+    }
+
+    fn evaluations(&self) -> usize {
+        self.history.lock().map_or(0, |h| h.len())
+    }
+
+    /// History indices of `points`; new points are evaluated in parallel batches and appended in
+    /// the order given. `None` when more than `limit` evaluations would be needed in all.
+    fn evaluate_all(&self, points: &[Vec<f64>], outer: usize, limit: usize) -> Option<Vec<usize>> {
+        let keys: Vec<Vec<i64>> = points.iter().map(|x| self.key(x)).collect();
+        let mut new: Vec<Vec<i64>> = Vec::new();
+        {
+            let cache = self.cache.lock().ok()?;
+            for k in &keys {
+                if !cache.contains_key(k) && !new.contains(k) {
+                    new.push(k.clone());
+                }
+            }
+        }
+        if self.evaluations() + new.len() > limit.min(self.options.max_evaluations) {
+            return None;
+        }
+        for chunk in new.chunks(self.options.parallel.max(1)) {
+            let values: Vec<Evaluation> = chunk
+                .par_iter()
+                .map(|k| {
+                    let x = self.point(k);
+                    let value = self.problem.evaluate(&x);
+                    Evaluation { x, outer, value }
+                })
+                .collect();
+            let (mut cache, mut history) = (self.cache.lock().ok()?, self.history.lock().ok()?);
+            for (k, e) in chunk.iter().zip(values) {
+                cache.insert(k.clone(), history.len());
+                history.push(e);
+            }
+        }
+        let cache = self.cache.lock().ok()?;
+        keys.iter().map(|k| cache.get(k).copied()).collect()
+    }
+
+    fn evaluation(&self, index: usize) -> Evaluation {
+        self.history.lock().map(|h| h[index].clone()).unwrap_or(Evaluation { x: Vec::new(), outer: 0, value: None })
+    }
+}
+
+/// The augmented Lagrangian of one outer iteration as an argmin cost over the sigmoid preimage.
+struct Merit<'s, 'a, P: Problem> {
+    search: &'s Search<'a, P>,
+    multipliers: Vec<f64>,
+    penalty: f64,
+    outer: usize,
+    /// Evaluation count at which this outer iteration stops.
+    limit: usize,
+}
+
+impl<P: Problem> Merit<'_, '_, P> {
+    fn of(&self, e: &Evaluation) -> f64 {
+        let Some((f, g)) = &e.value else { return FAILED_MERIT };
+        let rho = self.penalty;
+        let terms: f64 = g
+            .iter()
+            .enumerate()
+            .map(|(j, &g)| {
+                let l = self.multipliers.get(j).copied().unwrap_or(0.0);
+                ((g + l / rho).max(0.0).powi(2) - (l / rho).powi(2)) * rho / 2.0
+            })
+            .sum();
+        f + terms
+    }
+}
+
+impl<P: Problem> CostFunction for Merit<'_, '_, P> {
+    type Param = Vec<f64>;
+    type Output = f64;
+
+    fn cost(&self, z: &Vec<f64>) -> Result<f64, ArgminError> {
+        let x = self.search.x_of(z);
+        let index = self.search.evaluate_all(&[x], self.outer, self.limit).ok_or_else(|| ArgminError::msg("evaluation budget used up"))?;
+        Ok(self.of(&self.search.evaluation(index[0])))
+    }
+}
+
+/// Minimises `problem` within the bounds subject to its constraints (see the module docs).
+pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
+    let search = Search { problem, options, cache: Mutex::new(BTreeMap::new()), history: Mutex::new(Vec::new()) };
+    let n = options.start.len();
+    let mut z = search.z_of(&options.start);
+    let mut multipliers: Vec<f64> = Vec::new();
+    let mut penalty = options.penalty;
+    let mut last_violation = f64::INFINITY;
+    for outer in 0..options.outer_iterations {
+        let step = options.initial_step / (outer + 1) as f64;
+        let simplex: Vec<Vec<f64>> = std::iter::once(z.clone())
+            .chain((0..n).map(|i| {
+                let mut p = z.clone();
+                p[i] += step;
+                p
+            }))
+            .collect();
+        let xs: Vec<Vec<f64>> = simplex.iter().map(|p| search.x_of(p)).collect();
+        let Some(indices) = search.evaluate_all(&xs, outer, options.max_evaluations) else { break };
+        // Each outer iteration gets an equal share of the remaining budget (at least two
+        // simplices' worth); the solver's first evaluations (the simplex) come from the cache.
+        let first_new = search.evaluations();
+        let share = (options.max_evaluations - first_new) / (options.outer_iterations - outer);
+        let limit = first_new + share.max(2 * (n + 1));
+        let merit = Merit { search: &search, multipliers: multipliers.clone(), penalty, outer, limit };
+        let solver = NelderMead::new(simplex.clone()).with_sd_tolerance(options.sd_tolerance);
+        let Ok(solver) = solver else { break };
+        let run = Executor::new(merit, solver).configure(|s| s.max_iters(1000)).run();
+        // The point this outer iteration ends on: the lowest merit among its evaluations.
+        let merit = Merit { search: &search, multipliers: multipliers.clone(), penalty, outer, limit };
+        let history = search.history.lock().map(|h| h.clone()).unwrap_or_default();
+        let candidates = indices.iter().copied().chain(first_new..history.len());
+        let Some(end) = candidates.min_by(|&a, &b| merit.of(&history[a]).partial_cmp(&merit.of(&history[b])).unwrap_or(std::cmp::Ordering::Equal))
+        else {
+            break;
+        };
+        z = search.z_of(&history[end].x);
+        let Some((_, g)) = &history[end].value else { break };
+        multipliers.resize(g.len(), 0.0);
+        for (l, &g) in multipliers.iter_mut().zip(g) {
+            *l = (*l + penalty * g).max(0.0);
+        }
+        let violation = history[end].violation();
+        if violation > 0.25 * last_violation {
+            penalty *= 10.0;
+        }
+        last_violation = violation;
+        if run.is_err() && search.evaluations() + n + 1 > options.max_evaluations {
+            break;
+        }
+    }
+    let history = search.history.into_inner().unwrap_or_default();
+    let best = best_index(&history).unwrap_or(0);
+    Minimum { history, best, multipliers }
+}
