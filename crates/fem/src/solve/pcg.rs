@@ -44,34 +44,13 @@ pub fn pcg(
     precond: impl Fn(&[f64], &mut [f64]),
     options: &PcgOptions,
 ) -> Result<usize, FemError> {
-    x.iter_mut().for_each(|v| *v = 0.0);
-    pcg_warm(a, b, x, precond, options)
-}
-
-/// [`pcg`] from the initial guess in `x` (a warm start, e.g. the previous solution of a
-/// slowly changing system); 0 iterations when the guess already meets the tolerance.
-pub fn pcg_warm(
-    a: &CsrMatrix,
-    b: &[f64],
-    x: &mut [f64],
-    precond: impl Fn(&[f64], &mut [f64]),
-    options: &PcgOptions,
-) -> Result<usize, FemError> {
     let n = b.len();
+    x.iter_mut().for_each(|v| *v = 0.0);
     let b_norm = dot(b, b).sqrt();
     if b_norm == 0.0 {
-        x.iter_mut().for_each(|v| *v = 0.0);
         return Ok(0);
     }
     let mut r = b.to_vec();
-    if x.iter().any(|v| *v != 0.0) {
-        let mut ax = vec![0.0; n];
-        a.mul_vec(x, &mut ax);
-        r.par_iter_mut().zip(&ax).for_each(|(ri, ai)| *ri -= ai);
-        if dot(&r, &r).sqrt() <= options.tolerance * b_norm {
-            return Ok(0);
-        }
-    }
     let mut z = vec![0.0; n];
     precond(&r, &mut z);
     let mut p = z.clone();
