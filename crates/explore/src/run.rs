@@ -13,7 +13,8 @@ use medialcad_fem::model::FeModel;
 use medialcad_fem::run::run_fe;
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::geometry::TriangleBvh;
-use medialcad_mesh::io::read_tri_mesh;
+use medialcad_cad::write_step_with_bodies;
+use medialcad_mesh::io::{read_tri_mesh, write_stl, StlFormat};
 use medialcad_mesh::progress::Progress;
 use medialcad_fem::meshing::default_target_size;
 use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
@@ -22,6 +23,9 @@ use medialcad_solid::Edits;
 use serde::Serialize;
 
 use crate::containment::{containment, Containment, SpaceShape};
+use crate::kept::RegionCoverage;
+use crate::nondesign::{non_design, non_design_markdown};
+use crate::union::union_all;
 use crate::pictures;
 use crate::pipeline::{prepare_surface, reconstruct, write_reconstruction, ReconstructOptions};
 use crate::study::{DesignSpace, LoadedStudy};
@@ -53,24 +57,26 @@ pub struct StudyReport {
     pub name: String,
     pub design_space_volume: f64,
     pub rows: Vec<TableRow>,
+    /// Every design-space boundary region with its covered fraction and whether it was kept.
+    pub non_design: Vec<RegionCoverage>,
     pub time_s: f64,
 }
 
 /// Grid cells used to measure the volume outside the design space.
 pub(crate) const CONTAINMENT_SAMPLES: usize = 400_000;
 
-/// The design space as a shape and its volume.
-fn design_space(study: &LoadedStudy) -> Result<(SpaceShape, f64), ExploreError> {
+/// The design space as a shape, its volume and its closed surface.
+fn design_space(study: &LoadedStudy) -> Result<(SpaceShape, f64, TriMesh), ExploreError> {
     match &study.study.design_space {
         DesignSpace::Box { min, max } => {
             let (min, max) = (DVec3::from_array(*min), DVec3::from_array(*max));
             let size = max - min;
-            Ok((SpaceShape::Box { min, max }, size.x * size.y * size.z))
+            Ok((SpaceShape::Box { min, max }, size.x * size.y * size.z, medialcad_mesh::primitives::box_mesh(min, max)))
         }
         DesignSpace::File(path) => {
             let (surface, _) = crate::pipeline::checked_surface(&read_tri_mesh(path)?, &RepairOptions::default())?;
             let volume = surface.signed_volume();
-            Ok((SpaceShape::Surface(TriangleBvh::new(&surface)), volume))
+            Ok((SpaceShape::Surface(TriangleBvh::new(&surface)), volume, surface))
         }
     }
 }
@@ -111,7 +117,7 @@ pub(crate) fn rows(model: &str, cases: &[CaseResult], space_volume: f64, contain
 pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progress) -> Result<StudyReport, ExploreError> {
     let start = Instant::now();
     let dir = reports_dir.join(&study.name);
-    let (space, space_volume) = design_space(study)?;
+    let (space, space_volume, space_surface) = design_space(study)?;
     let spec = &study.study.reconstruction;
     let mut options = ReconstructOptions { user_cage: spec.cage.clone(), solid: spec.solid.clone(), ..Default::default() };
     if let Some(n) = spec.faces {
@@ -132,16 +138,27 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
         .mesh
         .target_size
         .unwrap_or_else(|| default_target_size(&[("design".to_string(), surface.repaired.clone())]));
+    progress.begin("non-design regions", None);
+    let nd = non_design(&study.study.non_design, &space_surface, &surface.repaired, element_size)?;
+    let (proposal_part, reconstruction_part) = (
+        with_bodies("proposal", &surface.repaired, &nd.bodies[..nd.given])?,
+        with_bodies("reconstruction", &result.limit, &nd.bodies)?,
+    );
+    if !nd.bodies.is_empty() {
+        write_stl(dir.join("reconstruction/union.stl"), &reconstruction_part, StlFormat::Binary)?;
+        write_step_with_bodies(dir.join("reconstruction/model.step"), &result.solid.control, &nd.bodies, &options.step)?;
+    }
+    progress.end();
     let fe = |name: &str, mesh: &TriMesh| -> Result<Vec<CaseResult>, ExploreError> {
         part_fe(&study.fe_model, mesh, element_size, &dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))
     };
     progress.begin("containment", None);
-    let proposal_containment = containment(&surface.repaired, &space, CONTAINMENT_SAMPLES);
-    let reconstruction_containment = containment(&result.limit, &space, CONTAINMENT_SAMPLES);
+    let proposal_containment = containment(&proposal_part, &space, CONTAINMENT_SAMPLES);
+    let reconstruction_containment = containment(&reconstruction_part, &space, CONTAINMENT_SAMPLES);
     progress.end();
-    let proposal = rows("proposal", &fe("proposal", &surface.repaired)?, space_volume, &proposal_containment, None);
-    let reconstruction = rows("reconstruction", &fe("reconstruction", &result.limit)?, space_volume, &reconstruction_containment, Some(&proposal));
+    let proposal = rows("proposal", &fe("proposal", &proposal_part)?, space_volume, &proposal_containment, None);
+    let reconstruction = rows("reconstruction", &fe("reconstruction", &reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
     let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
@@ -149,14 +166,14 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
 
     progress.begin("report", None);
     write_table_csv(&dir.join("table.csv"), &all)?;
-    let mut markdown = table_markdown(study, &all, space_volume, &summary);
+    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd);
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
     write_text(&dir.join("table.md"), &markdown)?;
     let mut figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
     figures.extend(extras.into_iter().flat_map(|e| e.figures));
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, time_s: start.elapsed().as_secs_f64() };
+    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
 }
@@ -167,6 +184,15 @@ pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_di
     let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
     let fe_surface = isotropic_remesh(mesh, &remesh)?.mesh;
     Ok(run_fe(model, &[("design".to_string(), fe_surface)], out_dir, progress)?.cases)
+}
+
+/// `part` joined with the non-design `bodies` (the part itself when there are none).
+fn with_bodies(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)]) -> Result<TriMesh, ExploreError> {
+    if bodies.is_empty() {
+        return Ok(part.clone());
+    }
+    let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, part)).chain(bodies.iter().map(|(n, m)| (n.as_str(), m))).collect();
+    union_all(&parts)
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.

@@ -33,6 +33,9 @@ pub struct Study {
     /// `[sweep]`: variants over one or two parameters (crate::sweep).
     #[serde(default)]
     pub sweep: Option<crate::sweep::SweepSpec>,
+    /// Non-design regions: given bodies and the automatic identification (paper section 3.4.1).
+    #[serde(default)]
+    pub non_design: crate::nondesign::NonDesignSpec,
 }
 
 /// How the proposal is reconstructed (paper sections 3.3 to 4).
@@ -125,6 +128,7 @@ pub fn load_study(path: &Path) -> Result<LoadedStudy, ExploreError> {
     if let Some(c) = &study.reconstruction.cage {
         study.reconstruction.cage = Some(resolve(c, "cage")?);
     }
+    study.non_design.resolve(dir).map_err(err)?;
     if let DesignSpace::File(f) = &study.design_space {
         study.design_space = DesignSpace::File(resolve(f, "design space")?);
     }
