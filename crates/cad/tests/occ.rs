@@ -107,3 +107,67 @@ fn opencascade_reads_plate_and_y_junction_as_one_valid_closed_solid() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A square ring prism: outer half-width `a`, inner `b`, height `h` on z = 0 (volume
+/// 4 (a² - b²) h); its top and bottom are planar faces with a hole.
+fn ring(a: f64, b: f64, h: f64) -> medialcad_mesh::TriMesh {
+    let square = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let mut positions = Vec::new();
+    for z in [h, 0.0] {
+        for s in [a, b] {
+            positions.extend(square.iter().map(|&(x, y)| glam::DVec3::new(s * x, s * y, z)));
+        }
+    }
+    // Top outer 0..4, top inner 4..8, bottom outer 8..12, bottom inner 12..16.
+    let mut quads = Vec::new();
+    for k in 0..4u32 {
+        let k1 = (k + 1) % 4;
+        quads.push([k, k1, 4 + k1, 4 + k]);
+        quads.push([8 + k, 12 + k, 12 + k1, 8 + k1]);
+        quads.push([k, 8 + k, 8 + k1, k1]);
+        quads.push([4 + k1, 12 + k1, 12 + k, 4 + k]);
+    }
+    let triangles = quads
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect();
+    medialcad_mesh::TriMesh::new(positions, triangles)
+}
+
+#[test]
+fn opencascade_reads_extra_planar_bodies_as_valid_closed_solids() {
+    let Some(python) = occ_python() else { return };
+    let dir = std::env::temp_dir().join(format!("medialcad-occ-bodies-{}", std::process::id()));
+    let solid = build_solid(&cages::plate_cage(), &SolidOptions::default()).expect("solid");
+    let cuboid = medialcad_mesh::primitives::box_mesh(
+        glam::DVec3::new(-10.0, 0.0, 0.0),
+        glam::DVec3::new(-8.0, 3.0, 4.0),
+    );
+    let bodies = vec![
+        ("block".to_string(), cuboid),
+        ("ring".to_string(), ring(4.0, 2.0, 1.0)),
+    ];
+    let (step, stl) = (dir.join("bodies.step"), dir.join("bodies.stl"));
+    let summary = medialcad_cad::write_step_with_bodies(
+        &step,
+        &solid.control,
+        &bodies,
+        &StepOptions::default(),
+    )
+    .expect("step");
+    write_limit_stl(&stl, &solid.control, 4).expect("stl");
+    let v = check(&python, &step);
+    let expected = read_stl(&stl).expect("stl").signed_volume() + 24.0 + 4.0 * (16.0 - 4.0);
+    let volume = v["volume"].as_f64().expect("volume");
+    eprintln!("{summary:?}; OCC {v}; expected volume {expected:.3}");
+    assert_eq!(v["read"], true);
+    assert_eq!(v["valid"], true);
+    assert_eq!(v["solids"], 3);
+    assert_eq!(v["closed"], true);
+    // Box: 6 planes; ring: top and bottom with a hole, 4 outer and 4 inner walls.
+    assert_eq!(summary.planar_faces, 16);
+    assert_eq!(v["faces"], summary.faces + 16);
+    assert!(v["max_tolerance"].as_f64().expect("tolerance") <= 1e-6);
+    assert!((volume / expected - 1.0).abs() < 0.005, "{volume} vs {expected}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
