@@ -16,8 +16,11 @@ use std::sync::atomic::AtomicUsize;
 use std::sync::Mutex;
 use std::time::Instant;
 
+use medialcad_cad::write_step_with_bodies;
 use medialcad_fem::output::CaseResult;
+use medialcad_mesh::io::{write_stl, StlFormat};
 use medialcad_mesh::progress::Progress;
+use medialcad_mesh::TriMesh;
 use medialcad_viz::plot::{line_plot, Series};
 use serde::{Deserialize, Serialize};
 
@@ -151,14 +154,17 @@ pub(crate) fn check_coarse(fe: &CoarseFe, what: &str) -> Result<(), String> {
 }
 
 /// What optimization and sweeps need of a study run: the study, its folder, the design space,
-/// the prepared proposal, the reconstruction (fixed cage), its options, the FE element size and
-/// the table rows so far (the proposal's first).
+/// the prepared proposal, the proposal as measured (joined to its given non-design bodies), the
+/// non-design bodies joined to every design, the reconstruction (fixed cage), its options, the
+/// FE element size and the table rows so far (the proposal's first).
 pub struct StudyContext<'a> {
     pub study: &'a LoadedStudy,
     pub dir: &'a Path,
     pub space: &'a SpaceShape,
     pub space_volume: f64,
     pub surface: &'a PreparedSurface,
+    pub proposal_part: &'a TriMesh,
+    pub bodies: &'a [(String, TriMesh)],
     pub reconstruction: &'a Reconstruction,
     pub options: &'a ReconstructOptions,
     pub element_size: f64,
@@ -185,6 +191,7 @@ impl StudyContext<'_> {
             model,
             element_size,
             space: self.space,
+            bodies: self.bodies,
             containment_samples: CONTAINMENT_SAMPLES,
             scratch,
             counter: AtomicUsize::new(0),
@@ -198,7 +205,7 @@ impl StudyContext<'_> {
             return Ok(self.proposal_rows().iter().map(|r| r.k).collect());
         }
         let out = designer.scratch.join("proposal");
-        let cases = part_fe(&designer.model, &self.surface.repaired, designer.element_size, &out, &medialcad_mesh::progress::NoProgress);
+        let cases = part_fe(&designer.model, self.proposal_part, designer.element_size, &out, &medialcad_mesh::progress::NoProgress);
         let _ = std::fs::remove_dir_all(&out);
         Ok(cases?.iter().map(|c| c.k).collect())
     }
@@ -216,6 +223,11 @@ impl StudyContext<'_> {
             limit: built.limit,
         };
         write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
+        let part = crate::run::with_bodies(model, &result.limit, self.bodies)?;
+        if !self.bodies.is_empty() {
+            write_stl(out.join("union.stl"), &part, StlFormat::Binary)?;
+            write_step_with_bodies(out.join("model.step"), &result.solid.control, self.bodies, &self.options.step)?;
+        }
         let parameter_edits: Vec<_> = designer.edits_for(values)?.edits.split_off(self.options.edits.edits.len());
         let header = format!(
             "# Edits of the {model} design of study {}; reproduces it with\n#   medialcad reconstruct {} --edits {}/edits.toml{}\n",
@@ -226,9 +238,9 @@ impl StudyContext<'_> {
         );
         let text = design::edits_toml(&header, &self.reconstruction.base_cage, &self.options.solid, self.study.study.reconstruction.edits.as_deref(), &parameter_edits)?;
         write_text(&out.join("edits.toml"), &text)?;
-        let cases = part_fe(&self.study.fe_model, &result.limit, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
+        let cases = part_fe(&self.study.fe_model, &part, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
-        let contained = containment(&result.limit, self.space, CONTAINMENT_SAMPLES);
+        let contained = containment(&part, self.space, CONTAINMENT_SAMPLES);
         Ok(rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())))
     }
 }
@@ -327,7 +339,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         reference_k,
         objective: spec.objective,
         outside_tolerance: spec.outside_tolerance,
-        volume_limit: spec.volume_at_most_proposal.then(|| context.surface.repaired.signed_volume()),
+        volume_limit: spec.volume_at_most_proposal.then(|| context.proposal_part.signed_volume()),
         measured: Mutex::new(BTreeMap::new()),
     };
     let lower = spec.variables.iter().map(|v| v.min).collect();
@@ -346,7 +358,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible", labels.join(","));
     cases.iter().for_each(|c| csv.push_str(&format!(",k_{c}")));
     csv.push('\n');
-    let proposal_volume = context.surface.repaired.signed_volume();
+    let proposal_volume = context.proposal_part.signed_volume();
     let mut times = Vec::new();
     for (i, e) in found.history.iter().enumerate() {
         let mut fields = vec![i.to_string(), e.outer.to_string()];

@@ -160,7 +160,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let proposal = rows("proposal", &fe("proposal", &proposal_part)?, space_volume, &proposal_containment, None);
     let reconstruction = rows("reconstruction", &fe("reconstruction", &reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
-    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, reconstruction: &result, options: &options, element_size, rows: &all };
+    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part: &proposal_part, bodies: &nd.bodies, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
     all.extend(extras.iter().flat_map(|e| e.rows.clone()));
 
@@ -187,7 +187,7 @@ pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_di
 }
 
 /// `part` joined with the non-design `bodies` (the part itself when there are none).
-fn with_bodies(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)]) -> Result<TriMesh, ExploreError> {
+pub(crate) fn with_bodies(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)]) -> Result<TriMesh, ExploreError> {
     if bodies.is_empty() {
         return Ok(part.clone());
     }

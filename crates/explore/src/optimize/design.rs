@@ -175,6 +175,8 @@ pub struct Designer<'a> {
     pub model: FeModel,
     pub element_size: f64,
     pub space: &'a SpaceShape,
+    /// Non-design bodies joined to every design for FE and containment.
+    pub bodies: &'a [(String, TriMesh)],
     pub containment_samples: usize,
     /// Where FE runs of evaluations write their results (one subfolder each, removed after).
     pub scratch: PathBuf,
@@ -197,14 +199,16 @@ impl Designer<'_> {
         Ok(Built { cage, solid, limit })
     }
 
-    /// FE (at the evaluation settings) and containment of a built design.
+    /// FE (at the evaluation settings) and containment of a built design joined to the
+    /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
+        let part = crate::run::with_bodies("design", &built.limit, self.bodies)?;
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
-        let cases = crate::run::part_fe(&self.model, &built.limit, self.element_size, &out, &NoProgress);
+        let cases = crate::run::part_fe(&self.model, &part, self.element_size, &out, &NoProgress);
         let _ = std::fs::remove_dir_all(&out);
-        let contained = containment(&built.limit, self.space, self.containment_samples);
-        Ok(Measured { cases: cases?, containment: contained, volume: built.limit.signed_volume() })
+        let contained = containment(&part, self.space, self.containment_samples);
+        Ok(Measured { cases: cases?, containment: contained, volume: part.signed_volume() })
     }
 
     /// Builds and measures the design `values`.

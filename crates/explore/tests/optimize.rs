@@ -1,0 +1,212 @@
+//! Optimization and sweeps: the constrained Nelder-Mead finds known optima of analytic problems;
+//! on the plate study the optimizer lowers the objective within the bounds and the containment
+//! limit, the exported edits file reproduces the optimized solid (its control mesh; the STEP also
+//! holds the non-design bodies), and a rerun is byte-identical.
+
+use std::path::{Path, PathBuf};
+
+use medialcad_explore::optimize::design::glob_match;
+use medialcad_explore::optimize::minimize::{minimize, MinimizeOptions, Problem};
+use medialcad_explore::{load_study, run_study};
+
+/// f = (x - 3)^2 + (y - 2)^2 subject to x + y <= 4: the optimum is the projection of (3, 2)
+/// onto the line, (2.5, 1.5), with f = 0.5.
+struct Quadratic;
+
+impl Problem for Quadratic {
+    fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)> {
+        Some(((x[0] - 3.0).powi(2) + (x[1] - 2.0).powi(2), vec![x[0] + x[1] - 4.0]))
+    }
+}
+
+#[test]
+fn augmented_lagrangian_nelder_mead_finds_the_constrained_optimum() {
+    let options = MinimizeOptions::new(vec![0.0, 0.0], vec![5.0, 5.0], vec![1.0, 1.0], 600);
+    let found = minimize(&Quadratic, &options);
+    let best = &found.history[found.best];
+    assert!((best.x[0] - 2.5).abs() < 0.02 && (best.x[1] - 1.5).abs() < 0.02, "{:?}", best.x);
+    let (f, g) = best.value.clone().unwrap();
+    eprintln!("constrained quadratic: {} evaluations, best {:?}, f {f}, lambda {:?}", found.history.len(), best.x, found.multipliers);
+    assert!((f - 0.5).abs() < 0.02 && g[0] <= 0.0, "f {f}, g {g:?}");
+    // The multiplier of the active constraint: grad f = -lambda grad g gives lambda = 1.
+    assert!((found.multipliers[0] - 1.0).abs() < 0.1, "lambda {:?}", found.multipliers);
+    assert!(found.history.len() <= 600);
+    assert!(found.history.iter().all(|e| e.x.iter().all(|&v| (0.0..=5.0).contains(&v))));
+}
+
+/// min (x - 7)^2 on [0, 5] and an inactive constraint: the optimum is the bound x = 5.
+struct PastTheBound;
+
+impl Problem for PastTheBound {
+    fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)> {
+        Some(((x[0] - 7.0).powi(2), vec![-1.0]))
+    }
+}
+
+#[test]
+fn sigmoid_mapping_keeps_points_within_bounds_and_reaches_an_active_bound() {
+    let options = MinimizeOptions::new(vec![0.0], vec![5.0], vec![2.5], 200);
+    let found = minimize(&PastTheBound, &options);
+    let best = &found.history[found.best];
+    assert!(best.x[0] > 4.95, "{:?}", best.x);
+    assert!(found.history.iter().all(|e| (0.0..=5.0).contains(&e.x[0])));
+}
+
+/// A problem that fails on half its domain: failures count as infeasible, never as the best.
+struct FailsLeft;
+
+impl Problem for FailsLeft {
+    fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)> {
+        (x[0] > 1.0).then(|| ((x[0] - 0.5).powi(2), vec![]))
+    }
+}
+
+#[test]
+fn failed_evaluations_are_never_the_best() {
+    let options = MinimizeOptions::new(vec![0.0], vec![4.0], vec![3.0], 60);
+    let found = minimize(&FailsLeft, &options);
+    let best = &found.history[found.best];
+    assert!(best.value.is_some() && best.x[0] > 1.0 && best.x[0] < 1.1, "{:?}", best.x);
+}
+
+#[test]
+fn group_globs() {
+    assert!(glob_match("sheet*", "sheet12"));
+    assert!(glob_match("s?eet0", "sheet0"));
+    assert!(!glob_match("sheet?", "sheet12"));
+    assert!(!glob_match("tube*", "sheet0"));
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn write_study(dir: &Path, name: &str, text: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const PLATE: &str = r#"
+design_space = { box = { min = [0.0, 0.0, 0.0], max = [100.0, 60.0, 6.0] } }
+[proposal]
+file = "../../../tests/data/analytic/plate_holes.stl"
+[fe]
+model = "../../../fe_models/plate_holes.toml"
+"#;
+
+#[test]
+fn bad_optimization_and_sweep_tables_are_rejected_before_work() {
+    let dir = repo().join("target").join("study-tests").join("optimize-bad");
+    let cases = [
+        ("[optimization]\nmax_evals = 3\n[[optimization.variable]]\nkind = \"radius_scale\"\nmin = 0.5\nmax = 1.5\n", "max_evals"),
+        ("[optimization]\n[[optimization.variable]]\nkind = \"radius_scale\"\nmin = 1.5\nmax = 0.5\n", "min < max"),
+        ("[optimization]\n[[optimization.variable]]\nkind = \"thickness\"\nmin = 0.5\nmax = 1.5\n", "thickness"),
+        ("[optimization]\n[[optimization.variable]]\nkind = \"dilation\"\nmin = 0.5\nmax = 1.5\nstart = 2.0\n", "start"),
+        ("[sweep]\n[[sweep.parameter]]\nkind = \"rim_scale\"\nvalues = []\n", "values"),
+    ];
+    for (i, (table, expected)) in cases.iter().enumerate() {
+        let path = write_study(&dir, &format!("bad{i}.toml"), &format!("{PLATE}{table}"));
+        let e = load_study(&path).unwrap_err().to_string();
+        assert!(e.contains(expected), "{e}");
+    }
+}
+
+/// The plate study with a cheap optimization (coarse Tet4 evaluations) and a two-variant sweep.
+/// The radius scale starts at 0.9, a thinner plate than the proposal: every thickening up to the
+/// design-space faces (3 % of V outside) lowers k.
+const PLATE_OPTIMIZATION: &str = r#"
+[optimization]
+objective = "sum_k"
+max_evaluations = 20
+outside_tolerance = 0.03
+fe = { element_size = 6.0, element = "tet4" }
+
+[[optimization.variable]]
+kind = "radius_scale"
+groups = "all"
+min = 0.8
+max = 1.25
+start = 0.9
+
+[[optimization.variable]]
+kind = "rim_scale"
+groups = "sheet*"
+min = 0.6
+max = 2.0
+
+[sweep]
+fe = { element_size = 6.0, element = "tet4" }
+[[sweep.parameter]]
+kind = "radius_scale"
+values = [0.9, 1.1]
+"#;
+
+fn read(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn plate_optimization_improves_within_limits_and_reruns_identically() {
+    let dir = repo().join("target").join("study-tests").join("optimize-plate");
+    // The plate's FE model at 6 mm Tet4 throughout, to keep the test cheap.
+    let model = std::fs::read_to_string(repo().join("fe_models/plate_holes.toml")).unwrap();
+    let coarse = model.replace("element = \"tet10\"", "element = \"tet4\"").replace("target_size = 3.0", "target_size = 6.0");
+    assert!(coarse.contains("tet4") && coarse.contains("6.0"));
+    write_study(&dir, "plate_coarse.toml", &coarse);
+    let study_text = format!("{PLATE}{PLATE_OPTIMIZATION}").replace("../../../fe_models/plate_holes.toml", "plate_coarse.toml");
+    let path = write_study(&dir, "plate_opt.toml", &study_text);
+    let study = load_study(&path).unwrap();
+    let progress = medialcad_mesh::progress::NoProgress;
+    let first = dir.join("first");
+    let report = run_study(&study, &first, &progress).unwrap();
+    let out = first.join("plate_opt");
+
+    // optimization.csv: the start is evaluation 0; the best feasible row beats it.
+    let csv = String::from_utf8(read(&out.join("optimization.csv"))).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name} in {header:?}"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert!(rows.len() >= 3 && rows.len() <= 20, "{} evaluations", rows.len());
+    let value = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
+    for r in &rows {
+        let (s, rim) = (value(r, "radius_scale:all"), value(r, "rim_scale:sheet*"));
+        assert!((0.8..=1.25).contains(&s) && (0.6..=2.0).contains(&rim), "{r:?}");
+        if r[col("feasible")] == "true" {
+            assert!(value(r, "outside_volume_fraction") <= 0.03, "{r:?}");
+        }
+    }
+    let start = value(&rows[0], "objective");
+    let best = rows.iter().filter(|r| r[col("feasible")] == "true").map(|r| value(r, "objective")).fold(f64::INFINITY, f64::min);
+    eprintln!("plate optimization: {} evaluations, objective at the start {start}, best feasible {best}", rows.len());
+    assert!(best < start, "best feasible objective {best} vs start {start}");
+
+    // The optimized row, rerun at full settings, keeps the containment limit.
+    let optimized: Vec<_> = report.rows.iter().filter(|r| r.model == "optimized").collect();
+    assert_eq!(optimized.len(), 2);
+    assert!(optimized.iter().all(|r| r.outside_volume_fraction <= 0.03), "{optimized:?}");
+    let table = String::from_utf8(read(&out.join("table.csv"))).unwrap();
+    assert_eq!(table.lines().filter(|l| l.starts_with("optimized,")).count(), 2);
+    let sweep = String::from_utf8(read(&out.join("sweep.csv"))).unwrap();
+    assert_eq!(sweep.lines().count(), 1 + 2 * 2, "{sweep}");
+    assert!(read(&out.join("index.html")).windows(15).any(|w| w == b"convergence.png"));
+
+    // The exported edits reproduce the optimized solid through the plain reconstruction.
+    let edits = medialcad_solid::Edits::read(out.join("optimized/edits.toml")).unwrap();
+    let options = medialcad_explore::pipeline::ReconstructOptions { edits, ..Default::default() };
+    let mesh = medialcad_mesh::io::read_tri_mesh(&study.study.proposal.file).unwrap();
+    let surface = medialcad_explore::pipeline::prepare_surface(&mesh, &Default::default(), &Default::default(), &progress).unwrap();
+    let again = medialcad_explore::pipeline::reconstruct(&surface, &options, &progress).unwrap();
+    let obj = dir.join("reproduced.obj");
+    medialcad_cad::write_control_obj(&obj, &again.solid.control).unwrap();
+    assert!(read(&obj) == read(&out.join("optimized/solid.obj")), "the edits file does not reproduce the optimized solid");
+
+    // A rerun writes byte-identical tables and STEP files.
+    let second = dir.join("second");
+    run_study(&study, &second, &progress).unwrap();
+    for file in ["optimization.csv", "table.csv", "sweep.csv", "reconstruction/model.step", "optimized/model.step"] {
+        assert!(read(&out.join(file)) == read(&second.join("plate_opt").join(file)), "{file} differs between runs");
+    }
+}
