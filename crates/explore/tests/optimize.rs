@@ -3,8 +3,11 @@
 //! limit, the exported edits file reproduces the optimized solid (its control mesh; the STEP also
 //! holds the non-design bodies), and a rerun is byte-identical.
 
-use std::path::{Path, PathBuf};
+mod common;
 
+use std::path::Path;
+
+use common::{repo, write_study};
 use medialcad_explore::optimize::design::glob_match;
 use medialcad_explore::optimize::minimize::{minimize, MinimizeOptions, Problem};
 use medialcad_explore::{load_study, run_study};
@@ -75,17 +78,6 @@ fn group_globs() {
     assert!(glob_match("s?eet0", "sheet0"));
     assert!(!glob_match("sheet?", "sheet12"));
     assert!(!glob_match("tube*", "sheet0"));
-}
-
-fn repo() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
-
-fn write_study(dir: &Path, name: &str, text: &str) -> PathBuf {
-    std::fs::create_dir_all(dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
 }
 
 const PLATE: &str = r#"

@@ -1,19 +1,13 @@
 //! Study files: bad files are rejected with a clear message before any computation.
 
+mod common;
+
 use std::path::PathBuf;
 
 use medialcad_explore::load_study;
 
-fn repo() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
-
 fn write_study(name: &str, text: &str) -> PathBuf {
-    let dir = repo().join("target").join("study-tests");
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
+    common::write_study(&common::repo().join("target").join("study-tests"), name, text)
 }
 
 const GOOD: &str = r#"
