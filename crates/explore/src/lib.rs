@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod containment;
+pub mod displacement;
 pub mod error;
 pub mod optimize;
 pub mod kept;

@@ -171,6 +171,10 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     write_text(&dir.join("table.md"), &markdown)?;
     let mut figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
     figures.extend(extras.into_iter().flat_map(|e| e.figures));
+    let fe_runs = [("proposal", "fe_proposal"), ("reconstruction", "fe_reconstruction"), ("optimized design", "fe_optimized")];
+    let runs = if study.study.optimization.is_some() { &fe_runs[..] } else { &fe_runs[..2] };
+    let cases: Vec<String> = study.fe_model.load_cases.iter().map(|c| c.name.clone()).collect();
+    figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
     let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, time_s: start.elapsed().as_secs_f64() };

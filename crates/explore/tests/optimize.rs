@@ -183,7 +183,10 @@ fn plate_optimization_improves_within_limits_and_reruns_identically() {
     assert_eq!(table.lines().filter(|l| l.starts_with("optimized,")).count(), 2);
     let sweep = String::from_utf8(read(&out.join("sweep.csv"))).unwrap();
     assert_eq!(sweep.lines().count(), 1 + 2 * 2, "{sweep}");
-    assert!(read(&out.join("index.html")).windows(15).any(|w| w == b"convergence.png"));
+    let html = String::from_utf8(read(&out.join("index.html"))).unwrap();
+    for picture in ["convergence.png", "sweep.png", "displacement_fe_proposal_bending.png", "displacement_fe_optimized_in_plane.png"] {
+        assert!(html.contains(picture) && out.join(picture).is_file(), "{picture}");
+    }
 
     // The exported edits reproduce the optimized solid through the plain reconstruction.
     let edits = medialcad_solid::Edits::read(out.join("optimized/edits.toml")).unwrap();
