@@ -32,7 +32,7 @@ pub fn run(args: &TopoptArgs, quiet: bool) -> Result<String> {
     })?;
     bar.finish_and_clear();
     Ok(format!(
-        "topopt: {} -> {}: {} iterations ({}), compliance {:.6e}, volume fraction {:.4}, proposal {} triangles, V = {:.1} ({:.1} s)",
+        "topopt: {} -> {}: {} iterations ({}), compliance {:.6e}, volume fraction {:.4}, proposal {} triangles, {} bodies, {} islands removed ({:.1}), V = {:.1} ({:.1} s)",
         args.study.display(),
         args.output.display(),
         report.iterations,
@@ -40,6 +40,9 @@ pub fn run(args: &TopoptArgs, quiet: bool) -> Result<String> {
         report.compliance,
         report.volume_fraction,
         report.proposal_triangles,
+        report.proposal_bodies,
+        report.islands_removed,
+        report.islands_volume,
         report.proposal_volume,
         report.optimization_seconds
     ))

@@ -62,10 +62,18 @@ impl DensityFilter {
 
     /// H v (unnormalised), elements in parallel, each sum in the fixed stencil order.
     pub fn apply_h(&self, v: &[f64]) -> Vec<f64> {
+        self.apply_h_where(v, None)
+    }
+
+    /// H v on the rows with `rows[e]` (all rows for `None`), zero on the others.
+    fn apply_h_where(&self, v: &[f64], rows: Option<&[bool]>) -> Vec<f64> {
         let mut out = vec![0.0; v.len()];
         out.par_chunks_mut(ELEMENTS_PER_TASK).enumerate().for_each(|(t, chunk)| {
             for (k, o) in chunk.iter_mut().enumerate() {
-                *o = self.neighbours(t * ELEMENTS_PER_TASK + k).map(|(f, w)| w * v[f]).sum();
+                let e = t * ELEMENTS_PER_TASK + k;
+                if rows.is_none_or(|r| r[e]) {
+                    *o = self.neighbours(e).map(|(f, w)| w * v[f]).sum();
+                }
             }
         });
         out
@@ -73,14 +81,21 @@ impl DensityFilter {
 
     /// Filtered densities xPhys = H x / Hs.
     pub fn densities(&self, x: &[f64]) -> Vec<f64> {
-        let hx = self.apply_h(x);
+        self.densities_where(x, None)
+    }
+
+    /// [`DensityFilter::densities`] on the elements with `rows[e]` only (zero elsewhere; e.g.
+    /// the design elements, whose filtered values are the only ones used).
+    pub fn densities_where(&self, x: &[f64], rows: Option<&[bool]>) -> Vec<f64> {
+        let hx = self.apply_h_where(x, rows);
         hx.iter().zip(&self.hs).map(|(a, s)| a / s).collect()
     }
 
-    /// Chain rule through the density filter: dF/dx = H (dF/dxPhys / Hs).
-    pub fn backward(&self, d_phys: &[f64]) -> Vec<f64> {
+    /// Chain rule through the density filter: dF/dx = H (dF/dxPhys / Hs), on the rows with
+    /// `rows[e]` (all for `None`).
+    pub fn backward(&self, d_phys: &[f64], rows: Option<&[bool]>) -> Vec<f64> {
         let scaled: Vec<f64> = d_phys.iter().zip(&self.hs).map(|(d, s)| d / s).collect();
-        self.apply_h(&scaled)
+        self.apply_h_where(&scaled, rows)
     }
 
     /// The sensitivity filter of Andreassen et al. 2011: dc = H (x dc) / Hs / max(1e-3, x).

@@ -1,6 +1,7 @@
 //! 3D SIMP topology optimization on a voxel grid (design proposals from a design space), after
 //! Liu & Tovar 2014 (top3d) and Andreassen et al. 2011 (88-line filter and OC).
 
+pub mod block;
 pub mod error;
 pub mod filter;
 pub mod grid;

@@ -1,7 +1,7 @@
 //! Geometric multigrid on the structured grid as in TopOpt_in_PETSc (Aage, Andreassen, Lazarov
 //! 2015): grids of halved resolution, trilinear prolongation P, Galerkin coarse operators
 //! P^T A P, Jacobi-preconditioned Chebyshev smoothing (Saad, alg. 12.1) and a Cholesky solve on
-//! the coarsest grid, applied as one V-cycle per CG iteration.
+//! the coarsest grid, applied as one V-cycle per CG iteration to all load cases at once.
 
 use std::borrow::Cow;
 
@@ -9,6 +9,7 @@ use medialcad_fem::solve::cholesky::CholeskyFactor;
 use medialcad_fem::solve::csr::CsrMatrix;
 use rayon::prelude::*;
 
+use crate::block::block_mul;
 use crate::grid::Grid;
 use crate::TopoptError;
 
@@ -36,11 +37,15 @@ pub struct MultigridOptions {
     /// CG stops at ||r|| <= cg_tolerance ||f||, and fails after cg_max_iterations.
     pub cg_tolerance: f64,
     pub cg_max_iterations: usize,
+    /// Loosest CG tolerance inside the SIMP loop: iteration k solves to cg_loop_tolerance times
+    /// the previous design change over the move limit, clamped to [cg_tolerance,
+    /// cg_loop_tolerance] (inexact early solves; the final compliance uses cg_tolerance).
+    pub cg_loop_tolerance: f64,
 }
 
 impl Default for MultigridOptions {
     /// Coarsest grid at most 20,000 unknowns, up to 8 grids, degree-3 Chebyshev smoothing, CG to
-    /// a relative residual of 1e-8 within 1000 iterations.
+    /// a relative residual of 1e-8 within 1000 iterations, 1e-3 at most inside the SIMP loop.
     fn default() -> Self {
         MultigridOptions {
             coarse_max_unknowns: 20_000,
@@ -48,6 +53,7 @@ impl Default for MultigridOptions {
             smoother_degree: 3,
             cg_tolerance: 1e-8,
             cg_max_iterations: 1000,
+            cg_loop_tolerance: 1e-3,
         }
     }
 }
@@ -204,55 +210,64 @@ impl<'a> Multigrid<'a> {
         Ok(Multigrid { hierarchy, levels, coarse, degree })
     }
 
-    /// z = M^-1 r by one V-cycle from zero.
-    pub fn apply(&self, r: &[f64], z: &mut [f64]) {
-        self.cycle(0, r, z);
+    /// Z = M^-1 R by one V-cycle from zero, for row-interleaved blocks of `k` columns (see
+    /// [`crate::block`]).
+    pub fn apply(&self, r: &[f64], z: &mut [f64], k: usize) {
+        self.cycle(0, r, z, k);
     }
 
-    /// Chebyshev smoothing of A x = b on level `l`, `degree` steps from the current x.
-    fn smooth(&self, level: &Level, b: &[f64], x: &mut [f64]) {
+    /// Chebyshev smoothing of A X = B on `level`, `degree` steps from the current X.
+    fn smooth(&self, level: &Level, b: &[f64], x: &mut [f64], k: usize) {
         let hi = CHEBYSHEV_UPPER_SAFETY * level.rho;
         let lo = CHEBYSHEV_LOWER_FRACTION * hi;
         let (theta, delta) = (0.5 * (hi + lo), 0.5 * (hi - lo));
         let sigma = theta / delta;
         let mut rho_k = 1.0 / sigma;
         let mut ax = vec![0.0; b.len()];
-        level.a.mul_vec(x, &mut ax);
+        block_mul(&level.a, x, &mut ax, k);
         let mut r: Vec<f64> = b.par_iter().zip(&ax).map(|(bi, ai)| bi - ai).collect();
-        let mut d: Vec<f64> = r.par_iter().zip(&level.inv_diag).map(|(ri, di)| ri * di / theta).collect();
+        let mut d = vec![0.0; b.len()];
+        d.par_chunks_mut(k).zip(r.par_chunks(k)).zip(&level.inv_diag).for_each(|((dr, rr), inv)| {
+            dr.iter_mut().zip(rr).for_each(|(di, ri)| *di = ri * inv / theta)
+        });
         for step in 0..self.degree {
             x.par_iter_mut().zip(&d).for_each(|(xi, di)| *xi += di);
             if step + 1 == self.degree {
                 break;
             }
-            level.a.mul_vec(&d, &mut ax);
+            block_mul(&level.a, &d, &mut ax, k);
             r.par_iter_mut().zip(&ax).for_each(|(ri, ai)| *ri -= ai);
             let rho_next = 1.0 / (2.0 * sigma - rho_k);
             let (c1, c2) = (rho_next * rho_k, 2.0 * rho_next / delta);
-            d.par_iter_mut().zip(&r).zip(&level.inv_diag).for_each(|((di, ri), inv)| *di = c1 * *di + c2 * ri * inv);
+            d.par_chunks_mut(k).zip(r.par_chunks(k)).zip(&level.inv_diag).for_each(|((dr, rr), inv)| {
+                dr.iter_mut().zip(rr).for_each(|(di, ri)| *di = c1 * *di + c2 * ri * inv)
+            });
             rho_k = rho_next;
         }
     }
 
     /// The V-cycle on level `l`.
-    fn cycle(&self, l: usize, b: &[f64], x: &mut [f64]) {
+    fn cycle(&self, l: usize, b: &[f64], x: &mut [f64], k: usize) {
         let Some(level) = self.levels.get(l) else {
-            x.copy_from_slice(b);
-            self.coarse.solve_in_place(x);
+            // Row-interleaved to column-major for the Cholesky solve, and back.
+            let n = b.len() / k;
+            let mut columns: Vec<f64> = (0..k).flat_map(|c| (0..n).map(move |i| b[i * k + c])).collect();
+            self.coarse.solve_in_place(&mut columns);
+            x.iter_mut().enumerate().for_each(|(idx, v)| *v = columns[(idx % k) * n + idx / k]);
             return;
         };
         x.iter_mut().for_each(|v| *v = 0.0);
-        self.smooth(level, b, x);
+        self.smooth(level, b, x, k);
         let mut res = vec![0.0; b.len()];
-        level.a.mul_vec(x, &mut res);
+        block_mul(&level.a, x, &mut res, k);
         res.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
         let restriction = &self.hierarchy.restrictions[l];
-        let mut bc = vec![0.0; restriction.n_rows];
-        restriction.mul_vec(&res, &mut bc);
+        let mut bc = vec![0.0; restriction.n_rows * k];
+        block_mul(restriction, &res, &mut bc, k);
         let mut xc = vec![0.0; bc.len()];
-        self.cycle(l + 1, &bc, &mut xc);
-        self.hierarchy.prolongations[l].mul_vec(&xc, &mut res);
+        self.cycle(l + 1, &bc, &mut xc, k);
+        block_mul(&self.hierarchy.prolongations[l], &xc, &mut res, k);
         x.par_iter_mut().zip(&res).for_each(|(xi, ci)| *xi += ci);
-        self.smooth(level, b, x);
+        self.smooth(level, b, x, k);
     }
 }

@@ -41,6 +41,12 @@ pub struct TopoptReport {
     /// Triangles and enclosed volume of proposal.stl.
     pub proposal_triangles: usize,
     pub proposal_volume: f64,
+    /// Face-connected bodies of elements at or above the proposal level in proposal.stl, and
+    /// the islands left out of it (fewer elements than [`crate::output::proposal::ISLAND_FRACTION`] of the largest)
+    /// with their total element volume.
+    pub proposal_bodies: usize,
+    pub islands_removed: usize,
+    pub islands_volume: f64,
     /// Wall time of the optimization loop.
     pub optimization_seconds: f64,
     /// The files written.
@@ -74,8 +80,9 @@ pub fn run_topopt_observed(
     let optimization_seconds = start.elapsed().as_secs_f64();
     let grid = problem.grid;
     let stl = out_dir.join("proposal.stl");
-    let surface = proposal_surface(&grid, &result.densities, PROPOSAL_LEVEL);
-    write_stl(&stl, &surface, StlFormat::Binary)?;
+    let proposal = proposal_surface(&grid, &result.densities, PROPOSAL_LEVEL);
+    let surface = &proposal.surface;
+    write_stl(&stl, surface, StlFormat::Binary)?;
     let vti = out_dir.join("density.vti");
     let role_code: Vec<f64> = problem
         .roles
@@ -107,6 +114,9 @@ pub fn run_topopt_observed(
         volume_fraction: result.volume_fraction,
         proposal_triangles: surface.triangles.len(),
         proposal_volume: surface.signed_volume(),
+        proposal_bodies: proposal.bodies.len(),
+        islands_removed: proposal.islands.len(),
+        islands_volume: proposal.islands.iter().sum::<usize>() as f64 * grid.h.powi(3),
         optimization_seconds,
         files: vec![stl, vti, csv, png],
     })

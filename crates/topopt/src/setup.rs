@@ -3,6 +3,7 @@
 //! nodes (nodes of elements in the design space only).
 
 use glam::DVec3;
+use medialcad_fem::loads::remote_forces;
 use medialcad_fem::model::Component;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::geometry::TriangleBvh;
@@ -11,6 +12,7 @@ use rayon::prelude::*;
 
 use crate::grid::Grid;
 use crate::simp::{ElementRole, SimpProblem};
+use crate::solve::{SolverKind, AUTO_DIRECT_MAX_UNKNOWNS};
 use crate::study::{PassiveKind, Region, TopoptStudy, MAX_ELEMENTS};
 use crate::TopoptError;
 
@@ -68,12 +70,22 @@ impl Shape {
     }
 }
 
-/// The grid covering the boxes `(min, max)` with cubes of edge `h`, origin at the common minimum.
-fn covering_grid(boxes: &[(DVec3, DVec3)], h: f64) -> Result<Grid, TopoptError> {
+/// Multigrid grids have element counts rounded up to a multiple of this (the extra layers lie
+/// outside the design space), so that the hierarchy can halve the grid three times.
+pub const MULTIGRID_MULTIPLE: usize = 8;
+
+/// The grid covering the boxes `(min, max)` with cubes of edge `h`, origin at the common minimum;
+/// with `solver` multigrid-preconditioned CG (Mgcg, or Auto beyond its direct-solve size) the
+/// element counts are rounded up to a multiple of [`MULTIGRID_MULTIPLE`].
+fn covering_grid(boxes: &[(DVec3, DVec3)], h: f64, solver: SolverKind) -> Result<Grid, TopoptError> {
     let lo = boxes.iter().fold(DVec3::INFINITY, |a, b| a.min(b.0));
     let hi = boxes.iter().fold(DVec3::NEG_INFINITY, |a, b| a.max(b.1));
     // A relative slack keeps exact multiples of h (60 / 1) from gaining an element.
-    let n = ((hi - lo) / h).to_array().map(|l| ((l - 1e-9 * l.max(1.0)).ceil() as usize).max(1));
+    let mut n = ((hi - lo) / h).to_array().map(|l| ((l - 1e-9 * l.max(1.0)).ceil() as usize).max(1));
+    let dofs = 3 * n.iter().map(|k| k + 1).product::<usize>();
+    if solver == SolverKind::Mgcg || (solver == SolverKind::Auto && dofs > AUTO_DIRECT_MAX_UNKNOWNS) {
+        n = n.map(|k| k.div_ceil(MULTIGRID_MULTIPLE) * MULTIGRID_MULTIPLE);
+    }
     let total = n.iter().try_fold(1usize, |acc, &k| acc.checked_mul(k)).filter(|&t| t <= MAX_ELEMENTS);
     match total {
         Some(_) => Ok(Grid { nelx: n[0], nely: n[1], nelz: n[2], h, origin: lo }),
@@ -92,7 +104,7 @@ pub fn build_problem(study: &TopoptStudy) -> Result<SimpProblem, TopoptError> {
         study.passive.iter().map(|p| Ok((p.kind, Shape::new(&p.region, study)?))).collect::<Result<_, TopoptError>>()?;
     let mut boxes = vec![design.bbox()];
     boxes.extend(passive.iter().filter(|(k, _)| *k == PassiveKind::Solid).map(|(_, s)| s.bbox()));
-    let grid = covering_grid(&boxes, study.design_space.element_size)?;
+    let grid = covering_grid(&boxes, study.design_space.element_size, study.optimization.solver)?;
     let roles: Vec<ElementRole> = (0..grid.n_elements())
         .into_par_iter()
         .map(|e| {
@@ -143,9 +155,24 @@ pub fn build_problem(study: &TopoptStudy) -> Result<SimpProblem, TopoptError> {
     for case in &study.load_cases {
         let mut f = vec![0.0; 3 * grid.n_nodes()];
         for load in &case.loads {
-            let nodes = select(&load.selector, &format!("load case '{}'", case.name))?;
-            let share = DVec3::from_array(load.force) / nodes.len() as f64;
-            for n in nodes {
+            let user = format!("load case '{}'", case.name);
+            let mut nodes = Vec::new();
+            for name in load.selector.names() {
+                nodes.extend(select(name, &user)?);
+            }
+            nodes.sort_unstable();
+            nodes.dedup();
+            let force = DVec3::from_array(load.force);
+            let shares: Vec<DVec3> = match load.point {
+                None => vec![force / nodes.len() as f64; nodes.len()],
+                Some(point) => {
+                    let points: Vec<(DVec3, f64)> = nodes.iter().map(|&n| (grid.node_position(n), 1.0)).collect();
+                    let moment = DVec3::from_array(load.moment.unwrap_or_default());
+                    remote_forces(&points, DVec3::from_array(point), force, moment)
+                        .map_err(|e| TopoptError::Study(format!("{user}, selectors {:?}: {e}", load.selector.names())))?
+                }
+            };
+            for (n, share) in nodes.into_iter().zip(shares) {
                 (0..3).for_each(|k| f[3 * n + k] += share[k]);
             }
         }

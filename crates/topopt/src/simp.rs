@@ -86,14 +86,16 @@ pub struct SimpProblem {
     pub load_cases: Vec<(f64, Vec<f64>)>,
 }
 
-/// One iteration: objective of the densities it started from, their volume fraction, and the
-/// largest design change of its OC step.
+/// One iteration: objective of the densities it started from, their volume fraction, the
+/// largest design change of its OC step and the CG iterations of its solves (0: direct).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct IterationRecord {
     pub iteration: usize,
     pub compliance: f64,
     pub volume_fraction: f64,
     pub change: f64,
+    #[serde(skip)]
+    pub cg_iterations: usize,
 }
 
 /// The optimized densities and how the loop went.
@@ -108,6 +110,14 @@ pub struct SimpResult {
     pub volume_fraction: f64,
     /// Whether the change fell below tolx before maxloop.
     pub converged: bool,
+}
+
+/// One finite element analysis of the loop.
+struct Analysis {
+    compliance: f64,
+    energy: Vec<f64>,
+    displacements: Vec<Vec<f64>>,
+    cg_iterations: Vec<usize>,
 }
 
 /// The optimizer state: everything fixed during the loop.
@@ -125,7 +135,7 @@ impl Simp<'_> {
     /// Physical densities of the design x: filtered, then the passive elements set.
     fn physical(&self, x: &[f64]) -> Vec<f64> {
         let mut phys = match self.options.filter {
-            FilterKind::Density => self.filter.densities(x),
+            FilterKind::Density => self.filter.densities_where(x, Some(&self.design)),
             FilterKind::Sensitivity => x.to_vec(),
         };
         for (p, role) in phys.iter_mut().zip(&self.problem.roles) {
@@ -143,13 +153,15 @@ impl Simp<'_> {
         phys.iter().zip(&self.problem.roles).filter(|(_, r)| **r != ElementRole::Outside).map(|(p, _)| p).sum()
     }
 
-    /// Weighted compliance and sum_c w_c u_e^T k_e u_e per element (unit modulus).
-    fn analyse(&self, phys: &[f64]) -> Result<(f64, Vec<f64>), TopoptError> {
+    /// Weighted compliance, sum_c w_c u_e^T k_e u_e per element (unit modulus) and the
+    /// displacements per load case; an iterative solve starts from `start` (the previous
+    /// displacements, or none) and stops at the relative residual `tolerance`.
+    fn analyse(&self, phys: &[f64], start: &[Vec<f64>], tolerance: f64) -> Result<Analysis, TopoptError> {
         let o = self.options;
         let moduli: Vec<f64> =
             phys.par_iter().map(|x| o.min_modulus + x.powf(o.penal) * (o.youngs_modulus - o.min_modulus)).collect();
         let loads: Vec<Vec<f64>> = self.problem.load_cases.iter().map(|(_, f)| f.clone()).collect();
-        let (displacements, _) = self.solver.solve(&self.ke, &moduli, &loads)?;
+        let (displacements, cg_iterations) = self.solver.solve_from(&self.ke, &moduli, &loads, start, tolerance)?;
         let grid = &self.problem.grid;
         let mut energy = vec![0.0; grid.n_elements()];
         let mut compliance = 0.0;
@@ -162,7 +174,14 @@ impl Simp<'_> {
                 *en += w * grid.h * quad;
             });
         }
-        Ok((compliance, energy))
+        Ok(Analysis { compliance, energy, displacements, cg_iterations })
+    }
+
+    /// The CG tolerance of a loop iteration after a design change `change` (see
+    /// [`MultigridOptions::cg_loop_tolerance`]).
+    fn loop_tolerance(&self, change: f64) -> f64 {
+        let m = &self.options.multigrid;
+        (m.cg_loop_tolerance * change / self.options.move_limit).clamp(m.cg_tolerance, m.cg_loop_tolerance)
     }
 
     /// Filtered objective and volume sensitivities with respect to x (zero off the design).
@@ -174,7 +193,10 @@ impl Simp<'_> {
             .collect();
         let dv: Vec<f64> = (0..x.len()).map(|e| mask(1.0, e)).collect();
         let (dc, dv) = match o.filter {
-            FilterKind::Density => (self.filter.backward(&dc), self.filter.backward(&dv)),
+            FilterKind::Density => {
+                let rows = Some(self.design.as_slice());
+                (self.filter.backward(&dc, rows), self.filter.backward(&dv, rows))
+            }
             FilterKind::Sensitivity => (self.filter.sensitivities(x, &dc), dv),
         };
         ((0..x.len()).map(|e| mask(dc[e], e)).collect(), dv)
@@ -216,25 +238,33 @@ pub fn optimize(
     let mut phys = simp.physical(&x);
     let mut history = Vec::new();
     let mut converged = false;
+    let (mut displacements, mut change) = (Vec::new(), options.move_limit);
     for iteration in 1..=options.maxloop {
-        let (compliance, energy) = simp.analyse(&phys)?;
-        let (dc, dv) = simp.sensitivities(&x, &phys, &energy);
+        let analysis = simp.analyse(&phys, &displacements, simp.loop_tolerance(change))?;
+        let compliance = analysis.compliance;
+        let (dc, dv) = simp.sensitivities(&x, &phys, &analysis.energy);
         let x_new = oc_update(&x, &dc, &dv, &simp.design, options.move_limit, target, |xn| {
             simp.volume(&simp.physical(xn))
         });
-        let change = x.iter().zip(&x_new).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let record =
-            IterationRecord { iteration, compliance, volume_fraction: simp.volume(&phys) / in_domain as f64, change };
+        change = x.iter().zip(&x_new).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let record = IterationRecord {
+            iteration,
+            compliance,
+            volume_fraction: simp.volume(&phys) / in_domain as f64,
+            change,
+            cg_iterations: analysis.cg_iterations.iter().sum(),
+        };
         observer(&record);
         history.push(record);
         x = x_new;
         phys = simp.physical(&x);
+        displacements = analysis.displacements;
         if change < options.tolx {
             converged = true;
             break;
         }
     }
-    let (compliance, _) = simp.analyse(&phys)?;
+    let compliance = simp.analyse(&phys, &displacements, options.multigrid.cg_tolerance)?.compliance;
     let volume_fraction = simp.volume(&phys) / simp.in_domain as f64;
     Ok(SimpResult { densities: phys, history, compliance, volume_fraction, converged })
 }

@@ -1,10 +1,12 @@
 //! K(x) u = f for all load cases on the grid: the reduced stiffness is assembled for the element
 //! moduli, then either factorized by the fem crate's sparse Cholesky (faer) or solved by CG
-//! (the fem crate's PCG) preconditioned with the geometric multigrid V-cycle.
+//! on all load cases in lockstep, preconditioned with the geometric multigrid V-cycle and warm
+//! started from the previous displacements.
 
 use medialcad_fem::solve::cholesky::CholeskyFactor;
-use medialcad_fem::solve::pcg::{pcg, PcgOptions};
+use medialcad_fem::solve::pcg::PcgOptions;
 
+use crate::block::block_pcg;
 use crate::grid::Grid;
 use crate::hex8::Hex8Stiffness;
 use crate::multigrid::{GridHierarchy, Multigrid, MultigridOptions};
@@ -62,12 +64,26 @@ impl LinearSolver {
     }
 
     /// Full-length displacements (zero at fixed dofs), one per full-length load vector, and
-    /// the CG iterations per load case (0 for Cholesky).
+    /// the CG iterations per load case (0 for Cholesky); CG starts from zero and stops at the
+    /// multigrid options' `cg_tolerance`.
     pub fn solve(
         &self,
         ke: &Hex8Stiffness,
         moduli: &[f64],
         loads: &[Vec<f64>],
+    ) -> Result<(Vec<Vec<f64>>, Vec<usize>), TopoptError> {
+        self.solve_from(ke, moduli, loads, &[], self.pcg.tolerance)
+    }
+
+    /// [`LinearSolver::solve`] with CG warm-started from the full-length displacements `start`
+    /// (one per load case, or none: from zero) and stopped at the relative residual `tolerance`.
+    pub fn solve_from(
+        &self,
+        ke: &Hex8Stiffness,
+        moduli: &[f64],
+        loads: &[Vec<f64>],
+        start: &[Vec<f64>],
+        tolerance: f64,
     ) -> Result<(Vec<Vec<f64>>, Vec<usize>), TopoptError> {
         let k = self.system.assemble(ke, moduli);
         match &self.hierarchy {
@@ -81,14 +97,19 @@ impl LinearSolver {
             }
             Some(hierarchy) => {
                 let mg = Multigrid::new(hierarchy, &k, self.smoother_degree)?;
-                let mut displacements = Vec::with_capacity(loads.len());
-                let mut iterations = Vec::with_capacity(loads.len());
-                for f in loads {
-                    let b = self.system.restrict(f);
-                    let mut x = vec![0.0; b.len()];
-                    iterations.push(pcg(&k, &b, &mut x, |r, z| mg.apply(r, z), &self.pcg)?);
-                    displacements.push(self.system.expand(&x));
-                }
+                let n = self.system.n_free();
+                let m = loads.len();
+                let interleave = |vectors: &[Vec<f64>]| {
+                    let free: Vec<Vec<f64>> = vectors.iter().map(|v| self.system.restrict(v)).collect();
+                    (0..n * m).map(|idx| free[idx % m][idx / m]).collect::<Vec<f64>>()
+                };
+                let b = interleave(loads);
+                let mut x = if start.len() == m { interleave(start) } else { vec![0.0; n * m] };
+                let iterations =
+                    block_pcg(&k, &b, &mut x, m, |r, z| mg.apply(r, z, m), tolerance, self.pcg.max_iterations)?;
+                let displacements = (0..m)
+                    .map(|c| self.system.expand(&x.iter().skip(c).step_by(m).copied().collect::<Vec<f64>>()))
+                    .collect();
                 Ok((displacements, iterations))
             }
         }

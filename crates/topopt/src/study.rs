@@ -147,12 +147,37 @@ fn unit_weight() -> f64 {
     1.0
 }
 
-/// `[[load_case.load]]`: the total force `force`, in equal shares on the selected nodes.
+/// `[[load_case.load]]`: the total force `force`, in equal shares on the nodes selected by
+/// `selector` (a name or a list of names); or, with `point`, the force and the moment `moment`
+/// (default zero) acting at `point`, carried to the selected nodes (equal weights) by the fem
+/// crate's averaging (RBE3-like) coupling.
 #[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodeForce {
-    pub selector: String,
+    pub selector: SelectorNames,
     pub force: [f64; 3],
+    #[serde(default)]
+    pub point: Option<[f64; 3]>,
+    #[serde(default)]
+    pub moment: Option<[f64; 3]>,
+}
+
+/// One selector name, or a list whose selections are united (e.g. the two bores of a clevis).
+#[derive(Debug, Clone, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(untagged)]
+pub enum SelectorNames {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl SelectorNames {
+    /// The names in file order.
+    pub fn names(&self) -> &[String] {
+        match self {
+            SelectorNames::One(name) => std::slice::from_ref(name),
+            SelectorNames::Many(names) => names,
+        }
+    }
 }
 
 /// Error unless `ok`, with the message `what`.
@@ -266,8 +291,15 @@ impl TopoptStudy {
             })?;
             require(!case.loads.is_empty(), || format!("load case '{name}' has no loads"))?;
             for load in &case.loads {
-                self.check_reference(&load.selector, &format!("load case '{name}'"))?;
-                require(load.force.iter().all(|f| f.is_finite()), || format!("load case '{name}': non-finite force"))?;
+                require(!load.selector.names().is_empty(), || format!("load case '{name}': empty selector list"))?;
+                for selector in load.selector.names() {
+                    self.check_reference(selector, &format!("load case '{name}'"))?;
+                }
+                let numbers = load.force.iter().chain(load.point.iter().flatten()).chain(load.moment.iter().flatten());
+                require(numbers.clone().all(|f| f.is_finite()), || format!("load case '{name}': non-finite force, point or moment"))?;
+                require(load.moment.is_none() || load.point.is_some(), || {
+                    format!("load case '{name}': a moment needs the point it acts at (key 'point')")
+                })?;
             }
         }
         Ok(())

@@ -44,6 +44,6 @@ fn filter_has_top3d_entries_and_weights() {
     let a: Vec<f64> = (0..g.n_elements()).map(|e| ((e * 37) % 11) as f64).collect();
     let b: Vec<f64> = (0..g.n_elements()).map(|e| ((e * 13) % 7) as f64 - 3.0).collect();
     let lhs: f64 = f.densities(&a).iter().zip(&b).map(|(x, y)| x * y).sum();
-    let rhs: f64 = a.iter().zip(f.backward(&b)).map(|(x, y)| x * y).sum();
+    let rhs: f64 = a.iter().zip(f.backward(&b, None)).map(|(x, y)| x * y).sum();
     assert!((lhs - rhs).abs() < 1e-9 * lhs.abs());
 }

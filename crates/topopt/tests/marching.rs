@@ -52,7 +52,7 @@ fn random_fields_are_closed_and_outward() {
                 if binary { (u > 0.5) as u8 as f64 } else { u }
             })
             .collect();
-        let mesh = proposal_surface(&grid, &densities, 0.5);
+        let mesh = proposal_surface(&grid, &densities, 0.5).surface;
         assert_closed_oriented(&mesh);
         assert!(mesh.signed_volume() > 0.0);
     }
@@ -70,7 +70,7 @@ fn voxel_box_volume_and_placement() {
             if inside { 1.0 } else { 0.0 }
         })
         .collect();
-    let mesh = proposal_surface(&grid, &densities, 0.5);
+    let mesh = proposal_surface(&grid, &densities, 0.5).surface;
     assert_closed_oriented(&mesh);
     // Sampling at element centres: the box of centres, slabs of half an element on the faces,
     // quarter-cell chamfer prisms (area 1/8) along the edges and tetrahedra (1/48) at corners.
@@ -96,8 +96,35 @@ fn sphere_volume() {
     let centre = DVec3::splat(n as f64 * h / 2.0);
     let densities: Vec<f64> =
         (0..grid.n_elements()).map(|e| (0.5 + (r - grid.element_centre(e).distance(centre)) / h).clamp(0.0, 1.0)).collect();
-    let mesh = proposal_surface(&grid, &densities, 0.5);
+    let mesh = proposal_surface(&grid, &densities, 0.5).surface;
     assert_closed_oriented(&mesh);
     let exact = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     assert!((mesh.signed_volume() / exact - 1.0).abs() < 0.01, "{} vs {exact}", mesh.signed_volume());
+}
+
+#[test]
+fn islands_are_left_out_and_counted() {
+    // A 10 x 10 x 10 block (1000 elements), a 2 x 1 x 1 island (2 elements, 0.2 % of the block),
+    // then a second block of 20 elements (2 %, kept as a body).
+    let grid = Grid { nelx: 24, nely: 12, nelz: 12, h: 1.0, origin: DVec3::ZERO };
+    let block = |lo: [usize; 3], size: [usize; 3]| {
+        move |c: [usize; 3]| (0..3).all(|k| c[k] >= lo[k] && c[k] < lo[k] + size[k])
+    };
+    let (main, island) = (block([1, 1, 1], [10, 10, 10]), block([14, 5, 5], [2, 1, 1]));
+    let density = |with_second: bool| -> Vec<f64> {
+        let second = block([18, 1, 1], [5, 2, 2]);
+        (0..grid.n_elements())
+            .map(|e| {
+                let c = grid.element_coords(e);
+                (main(c) || island(c) || (with_second && second(c))) as u8 as f64
+            })
+            .collect()
+    };
+    let alone: Vec<f64> = (0..grid.n_elements()).map(|e| main(grid.element_coords(e)) as u8 as f64).collect();
+    let p = proposal_surface(&grid, &density(false), 0.5);
+    assert_eq!((p.bodies.clone(), p.islands.clone()), (vec![1000], vec![2]));
+    let reference = proposal_surface(&grid, &alone, 0.5).surface.signed_volume();
+    assert!((p.surface.signed_volume() - reference).abs() < 1e-9 * reference);
+    let q = proposal_surface(&grid, &density(true), 0.5);
+    assert_eq!((q.bodies, q.islands), (vec![1000, 20], vec![2]));
 }

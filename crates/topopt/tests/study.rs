@@ -165,3 +165,37 @@ fn small_study_writes_all_outputs() {
     assert!(lo.cmpge(DVec3::ZERO - 1e-9).all() && hi.cmple(DVec3::new(12.0, 2.0, 4.0) + 1e-9).all(), "{lo} {hi}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn remote_load_has_the_prescribed_resultant() {
+    // Force and moment at a point off the selected face: the nodal forces must have exactly
+    // this force and this moment about the point (computed here from the nodal vector).
+    let extra = r#"
+[[load_case]]
+name = "remote"
+[[load_case.load]]
+selector = "tip"
+point = [14, 1, 2]
+force = [1, -2, 3]
+moment = [0.5, 4, -1]
+"#;
+    let text = small_study(extra).replace("tip = { box = { min = [12, 0, 0], max = [12, 2, 0] } }", "tip = { box = { min = [12, 0, 0], max = [12, 2, 4] } }");
+    let study = TopoptStudy::from_toml(&text, Path::new(".")).unwrap();
+    let p = build_problem(&study).unwrap();
+    let (_, f) = &p.load_cases[1];
+    let point = DVec3::new(14.0, 1.0, 2.0);
+    let (mut force, mut moment) = (DVec3::ZERO, DVec3::ZERO);
+    for n in 0..p.grid.n_nodes() {
+        let fi = DVec3::new(f[3 * n], f[3 * n + 1], f[3 * n + 2]);
+        force += fi;
+        moment += (p.grid.node_position(n) - point).cross(fi);
+        if fi != DVec3::ZERO {
+            assert_eq!(p.grid.node_position(n).x, 12.0);
+        }
+    }
+    assert!((force - DVec3::new(1.0, -2.0, 3.0)).length() < 1e-12, "{force}");
+    assert!((moment - DVec3::new(0.5, 4.0, -1.0)).length() < 1e-12, "{moment}");
+    let bad = small_study("").replace("force = [0, 0, -3]", "force = [0, 0, -3]\nmoment = [1, 0, 0]");
+    let e = TopoptStudy::from_toml(&bad, Path::new(".")).unwrap_err().to_string();
+    assert!(e.contains("point"), "{e}");
+}

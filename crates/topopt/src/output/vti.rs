@@ -1,8 +1,10 @@
 //! The density field as VTK ImageData (XML `.vti`, ascii): one cell per element, cell order x
-//! fastest, for ParaView.
+//! fastest, for ParaView; written atomically.
 
 use std::fmt::Write as _;
 use std::path::Path;
+
+use medialcad_mesh::atomic::write_atomic;
 
 use crate::grid::Grid;
 use crate::TopoptError;
@@ -36,5 +38,6 @@ pub fn write_vti(path: &Path, grid: &Grid, fields: &[(&str, &[f64])]) -> Result<
     let _ = writeln!(s, "    </Piece>");
     let _ = writeln!(s, "  </ImageData>");
     let _ = writeln!(s, "</VTKFile>");
-    std::fs::write(path, s).map_err(|source| TopoptError::Write { path: path.to_path_buf(), source })
+    write_atomic(path, |w| w.write_all(s.as_bytes()))
+        .map_err(|source| TopoptError::Write { path: path.to_path_buf(), source })
 }
