@@ -70,7 +70,8 @@ impl BodyMesh {
 }
 
 /// Mesh the closed, outward-oriented bodies `bodies` (name, surface) as one conforming tet mesh.
-/// Touching bodies must share their interface triangles (coincident vertices are merged).
+/// Touching bodies must share their interface triangles (coincident vertices are merged). Nodes
+/// and elements come in Morton order ([`TetMesh::spatially_ordered`]).
 pub fn mesh_bodies(
     bodies: &[(String, TriMesh)],
     options: &MeshOptions,
@@ -118,7 +119,8 @@ pub fn mesh_bodies(
     let mesh = match options.order {
         ElementOrder::Tet4 => tet4,
         ElementOrder::Tet10 => tet4.to_tet10(),
-    };
+    }
+    .spatially_ordered();
     let faces = mesh.boundary_faces();
     Ok(BodyMesh {
         mesh,

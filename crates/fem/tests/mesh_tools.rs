@@ -1,5 +1,5 @@
-//! Structured box, Tet10 conversion, boundary faces, material validation and deterministic
-//! assembly.
+//! Structured box, Tet10 conversion, spatial renumbering, boundary faces, material validation and
+//! deterministic assembly.
 
 use glam::DVec3;
 use medialcad_fem::assembly::assemble_stiffness;
@@ -19,6 +19,46 @@ fn structured_box_is_positive_and_fills_the_box() {
     assert!((m.volume() - 30.0).abs() < 1e-12);
     assert!(TetMesh::structured_box(DVec3::ZERO, DVec3::ONE, [0, 1, 1]).is_err());
     assert!(TetMesh::structured_box(DVec3::ONE, DVec3::ZERO, [1, 1, 1]).is_err());
+}
+
+/// Mean |i - j| over the node pairs of each element (the stiffness matrix's bandwidth measure).
+fn mean_index_distance(m: &TetMesh) -> f64 {
+    let (mut sum, mut count) = (0.0, 0.0);
+    for e in 0..m.n_elements() {
+        for &a in m.element(e) {
+            for &b in m.element(e) {
+                sum += (a as f64 - b as f64).abs();
+                count += 1.0;
+            }
+        }
+    }
+    sum / count
+}
+
+#[test]
+fn spatial_ordering_keeps_the_elements_and_narrows_the_band() {
+    let mut q = mesh([8, 6, 5]).to_tet10();
+    q.region = (0..q.n_elements()).map(|e| (e % 3) as u32).collect();
+    let s = q.spatially_ordered();
+    assert_eq!((s.nodes.len(), s.n_elements(), s.order), (q.nodes.len(), q.n_elements(), q.order));
+    // The same elements (as node positions, with their region tags), only renumbered.
+    let key = |m: &TetMesh, e: usize| {
+        let mut k: Vec<[u64; 3]> =
+            m.element(e).iter().map(|&v| m.nodes[v as usize].to_array().map(f64::to_bits)).collect();
+        k.push([u64::from(m.region[e]), 0, 0]);
+        k
+    };
+    let mut before: Vec<_> = (0..q.n_elements()).map(|e| key(&q, e)).collect();
+    let mut after: Vec<_> = (0..s.n_elements()).map(|e| key(&s, e)).collect();
+    before.sort();
+    after.sort();
+    assert_eq!(before, after);
+    assert!((s.volume() - q.volume()).abs() < 1e-12 * q.volume());
+    // Corners first, then edge nodes: element nodes far apart; Morton order: close together.
+    let (wide, narrow) = (mean_index_distance(&q), mean_index_distance(&s));
+    println!("mean index distance within elements: {wide:.1} before, {narrow:.1} after");
+    assert!(narrow < 0.5 * wide);
+    assert_eq!(s, q.spatially_ordered(), "deterministic");
 }
 
 #[test]

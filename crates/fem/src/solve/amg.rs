@@ -5,6 +5,9 @@
 //! solve, applied as one V-cycle (a symmetric preconditioner for CG).
 
 use std::borrow::Cow;
+use std::sync::Mutex;
+
+use faer::dyn_stack::MemBuffer;
 
 use rayon::prelude::*;
 
@@ -42,17 +45,20 @@ pub struct AmgOptions {
 }
 
 impl Default for AmgOptions {
-    /// pyamg-like defaults (omega = 4/3 / rho, Chebyshev smoothing, degree 2) with theta = 0.02:
-    /// on a 546k-dof Tet10 cube theta = 0 aggregates about 70 nodes each and needs 42 PCG
-    /// iterations, theta = 0.04 needs 25 but about twice the setup time and memory, 0.02 needs 33.
+    /// pyamg-like defaults (omega = 4/3 / rho, Chebyshev smoothing, degree 2) with theta = 0.01:
+    /// on the 973k-dof Tet10 cantilever (Morton-ordered nodes, one load case) theta = 0 needs 46
+    /// PCG iterations, 0.01 needs 32 and the least solver CPU time (21 s), 0.02 needs 30 but a
+    /// 38 % larger first coarse level and 15 % more CPU time.
+    /// Ten Lanczos steps: on a 121k-dof Tet10 beam rho comes out 2 % below the 60-step value
+    /// (within the Chebyshev safety factor 1.1), with the same PCG iteration count as 15 steps.
     fn default() -> Self {
         AmgOptions {
-            strength_threshold: 0.02,
+            strength_threshold: 0.01,
             max_coarse: 3000,
             max_levels: 12,
             min_coarsening: 0.8,
             smoother_degree: 2,
-            lanczos_steps: 15,
+            lanczos_steps: 10,
             prolongation_weight: 4.0 / 3.0,
         }
     }
@@ -74,6 +80,9 @@ pub struct Amg {
     coarse: CholeskyFactor,
     coarse_size: usize,
     degree: usize,
+    /// Cycle vectors per level and the coarsest solve's workspace, reused so that a cycle
+    /// allocates nothing.
+    scratch: Mutex<(Vec<LevelScratch>, MemBuffer)>,
 }
 
 /// 1 / diag(A); a non-positive diagonal entry means a dof without stiffness.
@@ -323,38 +332,80 @@ fn smooth_prolongator(a: &CsrMatrix, t: &CsrMatrix, inv_diag: &[f64], omega: f64
     Ok(p)
 }
 
-/// Jacobi-preconditioned Chebyshev smoothing of A x = b on [lo, hi] (Saad, alg. 12.1) with
-/// `degree` steps; `x_is_zero` skips the initial residual product.
-fn chebyshev(level: &Level, b: &[f64], x: &mut [f64], degree: usize, x_is_zero: bool) {
-    let a = &level.a;
-    let n = b.len();
-    let hi = CHEBYSHEV_UPPER_SAFETY * level.rho;
-    let lo = CHEBYSHEV_LOWER_FRACTION * hi;
-    let (theta, delta) = (0.5 * (hi + lo), 0.5 * (hi - lo));
-    let sigma = theta / delta;
-    let mut rho_old = 1.0 / sigma;
-    let mut q = vec![0.0; n];
-    let mut r = b.to_vec();
-    if !x_is_zero {
-        a.mul_vec(x, &mut q);
-        r.par_iter_mut().zip(&q).for_each(|(ri, qi)| *ri -= qi);
-    }
-    let mut d: Vec<f64> = r.par_iter().zip(&level.inv_diag).map(|(ri, di)| ri * di / theta).collect();
-    for k in 0..degree {
-        x.par_iter_mut().zip(&d).for_each(|(xi, di)| *xi += di);
-        if k + 1 == degree {
-            break;
+/// Scratch vectors of the Chebyshev smoother (residual, direction, product), kept between calls.
+#[derive(Debug, Default)]
+pub struct ChebyshevScratch {
+    r: Vec<f64>,
+    d: Vec<f64>,
+    q: Vec<f64>,
+}
+
+/// Jacobi-preconditioned Chebyshev smoother (Saad, alg. 12.1) for eigenvalues of D^-1 A in
+/// [lo, hi]: a multigrid smoother for any operator (the AMG levels here; topopt's geometric
+/// multigrid has the same shape).
+#[derive(Debug, Clone, Copy)]
+pub struct Chebyshev<'a> {
+    /// 1 / diag(A).
+    pub inv_diag: &'a [f64],
+    /// Lower end of the interval damped.
+    pub lo: f64,
+    /// Upper end (at least rho(D^-1 A)).
+    pub hi: f64,
+    /// Number of steps (operator products: degree - 1, plus one if x is not zero).
+    pub degree: usize,
+}
+
+impl Chebyshev<'_> {
+    /// `degree` Chebyshev steps on A x = b for the operator `a(p, q)` (q = A p); `x_is_zero`
+    /// skips the initial residual product.
+    pub fn smooth(
+        &self,
+        a: impl Fn(&[f64], &mut [f64]),
+        b: &[f64],
+        x: &mut [f64],
+        x_is_zero: bool,
+        scratch: &mut ChebyshevScratch,
+    ) {
+        let n = b.len();
+        let (theta, delta) = (0.5 * (self.hi + self.lo), 0.5 * (self.hi - self.lo));
+        let sigma = theta / delta;
+        let mut rho_old = 1.0 / sigma;
+        let ChebyshevScratch { r, d, q } = scratch;
+        for v in [&mut *r, &mut *d, &mut *q] {
+            v.resize(n, 0.0);
         }
-        a.mul_vec(&d, &mut q);
-        r.par_iter_mut().zip(&q).for_each(|(ri, qi)| *ri -= qi);
-        let rho_new = 1.0 / (2.0 * sigma - rho_old);
-        let (c1, c2) = (rho_new * rho_old, 2.0 * rho_new / delta);
-        d.par_iter_mut()
-            .zip(&r)
-            .zip(&level.inv_diag)
-            .for_each(|((di, ri), inv)| *di = c1 * *di + c2 * ri * inv);
-        rho_old = rho_new;
+        if x_is_zero {
+            r.copy_from_slice(b);
+        } else {
+            a(x, q);
+            r.par_iter_mut().zip(b).zip(&*q).for_each(|((ri, bi), qi)| *ri = bi - qi);
+        }
+        d.par_iter_mut().zip(&*r).zip(self.inv_diag).for_each(|((di, ri), inv)| *di = ri * inv / theta);
+        for k in 0..self.degree {
+            x.par_iter_mut().zip(&*d).for_each(|(xi, di)| *xi += di);
+            if k + 1 == self.degree {
+                break;
+            }
+            a(d, q);
+            let rho_new = 1.0 / (2.0 * sigma - rho_old);
+            let (c1, c2) = (rho_new * rho_old, 2.0 * rho_new / delta);
+            d.par_iter_mut().zip(r.par_iter_mut()).zip(&*q).zip(self.inv_diag).for_each(|(((di, ri), qi), inv)| {
+                *ri -= qi;
+                *di = c1 * *di + c2 * *ri * inv;
+            });
+            rho_old = rho_new;
+        }
     }
+}
+
+/// Per-level scratch of the V-cycle: smoother vectors, residual, coarse right-hand side and
+/// coarse correction.
+#[derive(Debug, Default)]
+struct LevelScratch {
+    smoother: ChebyshevScratch,
+    res: Vec<f64>,
+    bc: Vec<f64>,
+    xc: Vec<f64>,
 }
 
 impl Amg {
@@ -389,7 +440,9 @@ impl Amg {
         }
         let coarse_size = current.n_rows;
         let coarse = CholeskyFactor::new(&current)?;
-        Ok(Amg { levels, coarse, coarse_size, degree: options.smoother_degree })
+        let per_level = (0..levels.len()).map(|_| LevelScratch::default()).collect();
+        let scratch = Mutex::new((per_level, coarse.solve_scratch(1)?));
+        Ok(Amg { levels, coarse, coarse_size, degree: options.smoother_degree, scratch })
     }
 
     /// Unknowns per level, finest first (the last is solved directly).
@@ -400,7 +453,9 @@ impl Amg {
     /// z = M^-1 r: one V-cycle from z = 0 with Chebyshev smoothing before and after the coarse
     /// correction.
     pub fn apply(&self, r: &[f64], z: &mut [f64]) {
-        self.cycle(0, r, z);
+        let mut guard = self.scratch.lock().unwrap_or_else(|e| e.into_inner());
+        let (per_level, coarse_mem) = &mut *guard;
+        self.cycle(0, r, z, per_level, coarse_mem);
     }
 
     /// Unknowns on level `l`.
@@ -408,24 +463,30 @@ impl Amg {
         self.levels.get(l).map_or(self.coarse_size, |level| level.inv_diag.len())
     }
 
-    /// The V-cycle on level `l`.
-    fn cycle(&self, l: usize, b: &[f64], x: &mut [f64]) {
-        let Some(level) = self.levels.get(l) else {
+    /// The V-cycle on level `l` (`scratch`: the vectors of levels l, l + 1, ...; `coarse_mem`:
+    /// the coarsest solve's workspace).
+    fn cycle(&self, l: usize, b: &[f64], x: &mut [f64], scratch: &mut [LevelScratch], coarse_mem: &mut MemBuffer) {
+        let (Some(level), Some((own, deeper))) = (self.levels.get(l), scratch.split_first_mut()) else {
             x.copy_from_slice(b);
-            self.coarse.solve_in_place(x);
+            self.coarse.solve_with(x, coarse_mem);
             return;
         };
-        x.iter_mut().for_each(|v| *v = 0.0);
-        chebyshev(level, b, x, self.degree, true);
-        let mut res = vec![0.0; b.len()];
-        level.a.mul_vec(x, &mut res);
-        res.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
-        let mut bc = vec![0.0; self.level_size(l + 1)];
-        level.r.mul_vec(&res, &mut bc);
-        let mut xc = vec![0.0; bc.len()];
-        self.cycle(l + 1, &bc, &mut xc);
-        level.p.mul_vec(&xc, &mut res);
-        x.par_iter_mut().zip(&res).for_each(|(xi, ci)| *xi += ci);
-        chebyshev(level, b, x, self.degree, false);
+        let hi = CHEBYSHEV_UPPER_SAFETY * level.rho;
+        let smoother =
+            Chebyshev { inv_diag: &level.inv_diag, lo: CHEBYSHEV_LOWER_FRACTION * hi, hi, degree: self.degree };
+        let a = |p: &[f64], q: &mut [f64]| level.a.mul_vec(p, q);
+        x.par_iter_mut().for_each(|v| *v = 0.0);
+        smoother.smooth(a, b, x, true, &mut own.smoother);
+        let n_coarse = self.level_size(l + 1);
+        own.res.resize(b.len(), 0.0);
+        own.bc.resize(n_coarse, 0.0);
+        own.xc.resize(n_coarse, 0.0);
+        a(x, &mut own.res);
+        own.res.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
+        level.r.mul_vec(&own.res, &mut own.bc);
+        self.cycle(l + 1, &own.bc, &mut own.xc, deeper, coarse_mem);
+        level.p.mul_vec(&own.xc, &mut own.res);
+        x.par_iter_mut().zip(&own.res).for_each(|(xi, ci)| *xi += ci);
+        smoother.smooth(a, b, x, false, &mut own.smoother);
     }
 }

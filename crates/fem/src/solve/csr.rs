@@ -45,6 +45,11 @@ pub(crate) fn to_u32(i: usize, what: &str) -> Result<u32, FemError> {
 pub(crate) type RowBlock = (Vec<u32>, Vec<u32>, Vec<f64>);
 
 impl CsrMatrix {
+    /// The n_rows x n_cols zero matrix (no stored entries).
+    pub fn zeros(n_rows: usize, n_cols: usize) -> CsrMatrix {
+        CsrMatrix { n_rows, n_cols, row_ptr: vec![0; n_rows + 1], col_idx: Vec::new(), values: Vec::new() }
+    }
+
     /// Concatenates consecutive row blocks (each consumed as it is copied) into one matrix.
     pub(crate) fn from_row_blocks(
         n_rows: usize,

@@ -19,6 +19,7 @@ use amg::{Amg, AmgOptions};
 use cholesky::CholeskyAnalysis;
 use csr::CsrMatrix;
 use dirichlet::{reduce, Reduced};
+use packed::PackedMatrix;
 use pcg::{pcg, PcgOptions};
 use rigid::{frame, mode_row};
 
@@ -112,7 +113,7 @@ pub fn solve(
     });
     let mut solution = match direct {
         Some(an) => solve_cholesky(an, &reduced)?,
-        None => solve_amg_pcg(&reduced, nodes, options)?,
+        None => solve_amg_pcg(reduced, nodes, options)?,
     };
     solution.time = start.elapsed();
     Ok(solution)
@@ -125,7 +126,7 @@ fn solve_cholesky(analysis: CholeskyAnalysis, reduced: &Reduced) -> Result<Solut
     let factor = analysis.factorize(&reduced.matrix)?;
     let setup_time = setup.elapsed();
     let mut rhs: Vec<f64> = reduced.rhs.concat();
-    factor.solve_in_place(&mut rhs);
+    factor.solve_in_place(&mut rhs)?;
     let n = reduced.matrix.n_rows.max(1);
     Ok(Solution {
         displacements: rhs.chunks(n).take(reduced.rhs.len()).map(|u| reduced.expand(u)).collect(),
@@ -138,8 +139,9 @@ fn solve_cholesky(analysis: CholeskyAnalysis, reduced: &Reduced) -> Result<Solut
     })
 }
 
-/// AMG setup once (nodes as blocks, rigid-body modes as near-null space), then PCG per load case.
-fn solve_amg_pcg(reduced: &Reduced, nodes: &[DVec3], options: &SolveOptions) -> Result<Solution, FemError> {
+/// AMG setup once (nodes as blocks, rigid-body modes as near-null space), then PCG per load case
+/// on a row-grouped double-precision copy of the matrix (the CSR is dropped after the setup).
+fn solve_amg_pcg(mut reduced: Reduced, nodes: &[DVec3], options: &SolveOptions) -> Result<Solution, FemError> {
     let (c, s) = frame(nodes);
     let near_null = reduced.free.par_iter().map(|&d| mode_row(d as usize, (nodes[d as usize / 3] - c) / s)).collect();
     // Free dofs are sorted, so each node's free dofs form one contiguous block.
@@ -152,11 +154,12 @@ fn solve_amg_pcg(reduced: &Reduced, nodes: &[DVec3], options: &SolveOptions) -> 
     let setup = Instant::now();
     let amg = Amg::new(&reduced.matrix, block_ptr, near_null, &options.amg)?;
     let setup_time = setup.elapsed();
+    let op = PackedMatrix::<f64>::from_csr(&std::mem::replace(&mut reduced.matrix, CsrMatrix::zeros(0, 0)));
     let mut displacements = Vec::with_capacity(reduced.rhs.len());
     let mut iterations = Vec::with_capacity(reduced.rhs.len());
     for b in &reduced.rhs {
         let mut x = vec![0.0; b.len()];
-        iterations.push(pcg(&reduced.matrix, b, &mut x, |r, z| amg.apply(r, z), &options.pcg)?);
+        iterations.push(pcg(|p, q| op.mul_vec(p, q), b, &mut x, |r, z| amg.apply(r, z), &options.pcg)?);
         displacements.push(reduced.expand(&x));
     }
     Ok(Solution {
