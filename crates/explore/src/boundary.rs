@@ -72,8 +72,9 @@ pub struct Region {
 
 /// The planar and cylindrical regions of a closed, outward surface, largest first within each
 /// kind; smooth patches that are not cylinders are left out. Planes are grown first; planes
-/// joined by smooth edges form patches; a patch that fits no cylinder gives up its largest plane
-/// (a face beside a fillet) and the rest is split and tried again.
+/// joined by smooth edges form patches; a patch that fits no cylinder gives up its planes above
+/// [`MIN_PLANE_FRACTION`] and those off the fitted axis (or else its largest plane), and the rest
+/// is split and tried again.
 pub fn boundary_regions(space: &TriMesh) -> Vec<Region> {
     let normals = face_normals(space);
     let areas: Vec<f64> = (0..space.triangles.len()).map(|t| 0.5 * space.face_normal_scaled(t).length()).collect();
@@ -112,15 +113,26 @@ pub fn boundary_regions(space: &TriMesh) -> Vec<Region> {
             continue;
         }
         let faces: Vec<usize> = patch.iter().flat_map(|&g| planes[g].iter().copied()).collect();
-        if let Some(surface) = fit_cylinder(space, &faces, &normals, &neighbours) {
-            let area: f64 = faces.iter().map(|&f| areas[f]).sum();
-            regions.push((area, region(space, &faces, surface, area)));
-            continue;
+        let off_axis = match fit_cylinder(space, &faces, &normals, &neighbours) {
+            Ok(surface) => {
+                let area: f64 = faces.iter().map(|&f| areas[f]).sum();
+                regions.push((area, region(space, &faces, surface, area)));
+                continue;
+            }
+            Err(off_axis) => off_axis,
+        };
+        // Give up the large planes and those with facets off the fitted axis (a face beside a
+        // fillet, the fillet), or else the largest plane.
+        let mut removed: Vec<usize> = patch.iter().copied().filter(|&g| plane_area[g] >= MIN_PLANE_FRACTION * total).collect();
+        removed.extend(off_axis.iter().map(|&f| plane_of[f]));
+        removed.sort_unstable();
+        removed.dedup();
+        if removed.is_empty() {
+            removed.push(patch.iter().copied().max_by(|&a, &b| plane_area[a].total_cmp(&plane_area[b]).then(b.cmp(&a))).unwrap_or(patch[0]));
         }
-        let largest = patch.iter().copied().max_by(|&a, &b| plane_area[a].total_cmp(&plane_area[b]).then(b.cmp(&a))).unwrap_or(patch[0]);
-        emit_plane(largest, &mut regions);
+        removed.iter().for_each(|&g| emit_plane(g, &mut regions));
         let mut rest = vec![false; planes.len()];
-        patch.iter().filter(|&&g| g != largest).for_each(|&g| rest[g] = true);
+        patch.iter().filter(|g| removed.binary_search(g).is_err()).for_each(|&g| rest[g] = true);
         work.extend(grow(&plane_neighbours, Some(&rest), |_, _| true));
     }
     // Largest first within each kind (planes, then cylinders), names in that order.
@@ -216,8 +228,9 @@ fn grow(neighbours: &[Vec<usize>], subset: Option<&[bool]>, joins: impl Fn(usize
     groups
 }
 
-/// A cylinder through the patch `faces`, if one fits within the tolerances.
-fn fit_cylinder(space: &TriMesh, faces: &[usize], normals: &[DVec3], neighbours: &[Vec<usize>]) -> Option<Surface> {
+/// A cylinder through the patch `faces`, if one fits within the tolerances; otherwise the
+/// facets whose normals are off the fitted axis.
+fn fit_cylinder(space: &TriMesh, faces: &[usize], normals: &[DVec3], neighbours: &[Vec<usize>]) -> Result<Surface, Vec<usize>> {
     // The axis: cross products of neighbouring normals, sign-aligned, summed.
     let mut axis = DVec3::ZERO;
     let mut reference = DVec3::ZERO;
@@ -231,10 +244,11 @@ fn fit_cylinder(space: &TriMesh, faces: &[usize], normals: &[DVec3], neighbours:
             axis += if c.dot(reference) < 0.0 { -c } else { c };
         }
     }
-    let axis = axis.try_normalize()?;
+    let axis = axis.try_normalize().ok_or_else(Vec::new)?;
     let sin_tol = AXIS_ANGLE_DEG.to_radians().sin();
-    if faces.iter().any(|&f| normals[f].dot(axis).abs() > sin_tol) {
-        return None;
+    let off_axis: Vec<usize> = faces.iter().copied().filter(|&f| normals[f].dot(axis).abs() > sin_tol).collect();
+    if !off_axis.is_empty() {
+        return Err(off_axis);
     }
     // Centroid c = p + q n (projected): least squares in (p in the plane, q = outward r).
     let e1 = axis.any_orthonormal_vector();
@@ -252,7 +266,7 @@ fn fit_cylinder(space: &TriMesh, faces: &[usize], normals: &[DVec3], neighbours:
         }
     }
     if ata.determinant().abs() < 1e-12 * ata.col(0).length().powi(3) {
-        return None;
+        return Err(Vec::new());
     }
     let x = ata.inverse() * atb;
     let point = x.x * e1 + x.y * e2;
@@ -262,7 +276,11 @@ fn fit_cylinder(space: &TriMesh, faces: &[usize], normals: &[DVec3], neighbours:
     let fits = radius > 0.0 && vertices.iter().all(|&p| (radial(p, point, axis).length() - radius).abs() <= RADIUS_TOLERANCE * radius);
     // A patch spanning less than a few degrees is as well a plane; it is not a cylinder.
     let turn = faces.iter().map(|&f| normals[f].dot(normals[faces[0]])).fold(1.0f64, f64::min);
-    (fits && turn < SMOOTH_ANGLE_DEG.to_radians().cos()).then_some(Surface::Cylindrical { point, axis, radius, outward })
+    if fits && turn < SMOOTH_ANGLE_DEG.to_radians().cos() {
+        Ok(Surface::Cylindrical { point, axis, radius, outward })
+    } else {
+        Err(Vec::new())
+    }
 }
 
 #[cfg(test)]

@@ -4,14 +4,15 @@
 //! cells whose centres lie under proposal facets that are near the region (within `distance`)
 //! and parallel to it (normals within `max_angle_deg`) are covered. A region covered above
 //! `min_fraction` is kept: its footprint (covered cells, closed by one cell, islands under four
-//! cells dropped, corner-only contacts filled) is extruded inward by `thickness` into a closed
-//! body whose outer face lies exactly on the design-space face.
+//! cells dropped, corner-only contacts filled) is extruded inward into a closed body whose outer
+//! face lies exactly on the design-space face, by `thickness` or half the proposal's median
+//! local thickness under the footprint (its medial radius there), whichever is smaller.
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;
 
 use glam::{DVec2, DVec3};
-use medialcad_mesh::geometry::face_normals;
+use medialcad_mesh::geometry::{face_normals, TriangleBvh};
 use medialcad_mesh::TriMesh;
 use serde::Serialize;
 
@@ -23,6 +24,7 @@ pub struct KeptOptions {
     pub min_fraction: f64,
     pub distance: f64,
     pub max_angle_deg: f64,
+    /// Largest depth of a body.
     pub thickness: f64,
     /// Grid cell size of the footprint (default in the study: `distance`).
     pub cell: f64,
@@ -41,6 +43,8 @@ pub struct RegionCoverage {
     pub body_volume: f64,
 }
 
+/// At most this many footprint cells are probed for the local thickness.
+const THICKNESS_PROBES: usize = 2000;
 /// Footprint cells smaller than this many are dropped as islands.
 const MIN_ISLAND_CELLS: usize = 4;
 /// Passes filling corner-only contacts (each removes or fills some; a few suffice).
@@ -51,6 +55,7 @@ const MAX_CELLS: f64 = 4.0e6;
 /// The coverage of every region and the bodies of the kept ones (named after their region).
 pub fn kept_regions(regions: &[Region], proposal: &TriMesh, options: &KeptOptions) -> (Vec<RegionCoverage>, Vec<(String, TriMesh)>) {
     let normals = face_normals(proposal);
+    let bvh = TriangleBvh::new(proposal);
     let cos = options.max_angle_deg.to_radians().cos();
     let mut coverage = Vec::with_capacity(regions.len());
     let mut bodies = Vec::new();
@@ -83,7 +88,8 @@ pub fn kept_regions(regions: &[Region], proposal: &TriMesh, options: &KeptOption
         if fraction >= options.min_fraction {
             let footprint = chart.clean(&covered, &mask);
             if footprint.iter().any(|&c| c) {
-                let body = chart.extrude(&footprint, options.thickness);
+                let depth = options.thickness.min(0.5 * chart.median_thickness(&footprint, &bvh, options.distance));
+                let body = chart.extrude(&footprint, depth);
                 entry.kept = true;
                 entry.body_volume = body.signed_volume();
                 bodies.push((region.name.clone(), body));
@@ -258,6 +264,30 @@ impl Chart {
             }
         }
         cells
+    }
+
+    /// Median thickness of the part `bvh` along the inward normal under the footprint `cells`
+    /// (rays from `clearance` outside, entry to exit); infinite when no ray crosses the part.
+    fn median_thickness(&self, cells: &[bool], bvh: &TriangleBvh, clearance: f64) -> f64 {
+        let filled: Vec<usize> = (0..cells.len()).filter(|&c| cells[c]).collect();
+        let step = filled.len().div_ceil(THICKNESS_PROBES).max(1);
+        let mut thickness: Vec<f64> = filled
+            .iter()
+            .step_by(step)
+            .filter_map(|&c| {
+                let (u, v) = (self.origin.x + ((c % self.n[0]) as f64 + 0.5) * self.h[0], self.origin.y + ((c / self.n[0]) as f64 + 0.5) * self.h[1]);
+                let (outside, on) = (self.point(u, v, -clearance), self.point(u, v, 0.0));
+                let hits = bvh.ray_hits(outside, (on - outside).normalize());
+                let mut t = hits.iter().map(|h| h.t).collect::<Vec<_>>();
+                t.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * clearance.max(1.0));
+                (t.len() >= 2).then(|| t[1] - t[0])
+            })
+            .collect();
+        if thickness.is_empty() {
+            return f64::INFINITY;
+        }
+        thickness.sort_by(f64::total_cmp);
+        thickness[thickness.len() / 2]
     }
 
     /// The closed, outward body of the footprint `cells`: its cells on the surface, the same

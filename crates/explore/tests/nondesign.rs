@@ -172,3 +172,46 @@ fn cantilever_keeps_wall_and_tip() {
     eprintln!("cantilever union: V {:.2} (proposal {:.2}), {} triangles", union.signed_volume(), proposal.signed_volume(), union.triangles.len());
     assert!(union.signed_volume() > proposal.signed_volume());
 }
+
+/// The GE bracket design domain (tests/data/ge_bracket) with SimJEB design 631 placed in its
+/// frame: the four bolt holes and both lugs are found as cylindrical regions and kept.
+#[test]
+fn ge_bracket_bolt_holes_and_lugs_are_kept_cylinders() {
+    let domain = read_tri_mesh(repo().join("tests/data/ge_bracket/jetEngineDesignDomainFine.stl")).expect("domain");
+    let (space, _) = checked_surface(&domain, &RepairOptions::default()).expect("closed domain");
+    // SimJEB's frame (bolts along z, base z = 0) to the domain's (bolts along y, base y = 0):
+    // the rigid map taking SimJEB's four bolt-hole centres (tests/data/README.md) onto the
+    // domain's (studies/ge_bracket_topopt.toml) to 6 micrometres; a reflection in the bolt
+    // plane combined with z -> y, so the winding is reversed.
+    let design = read_tri_mesh(repo().join("tests/data/simjeb/631.obj")).expect("631");
+    let (c, s) = (0.09359710390268261, 0.9956101557040433);
+    let map = |p: DVec3| DVec3::new(c * p.x + s * p.y + 142.75389648187547, p.z, s * p.x - c * p.y - 66.95174131778022);
+    let placed = TriMesh::new(design.positions.iter().map(|&p| map(p)).collect(), design.triangles.iter().map(|t| [t[0], t[2], t[1]]).collect());
+    let (proposal, _) = checked_surface(&placed, &RepairOptions::default()).expect("631 closed");
+    let regions = boundary_regions(&space);
+    // GE element size 2: half of it for the distance and cell, at most one element deep.
+    let (coverage, bodies) = kept_regions(&regions, &proposal, &KeptOptions { distance: 1.0, cell: 1.0, thickness: 2.0, ..OPTIONS });
+    for (name, body) in &bodies {
+        assert_closed_manifold(body, name);
+    }
+    let kept_cylinder = |axis_dir: DVec3, through: DVec3, r: std::ops::Range<f64>| {
+        coverage.iter().any(|k| match k.surface {
+            Surface::Cylindrical { point, axis, radius, .. } => {
+                k.kept && axis.cross(axis_dir).length() < 0.01 && r.contains(&radius) && medialcad_explore::boundary::radial(through, point, axis).length() < 0.1
+            }
+            Surface::Planar { .. } => false,
+        })
+    };
+    for (x, z) in [(-0.005, -15.283), (149.198, -15.283), (142.754, -66.954), (-4.72, -53.09)] {
+        assert!(kept_cylinder(DVec3::Y, DVec3::new(x, 0.0, z), 5.0..5.5), "bolt hole at ({x}, {z}): {coverage:#?}");
+    }
+    let pin = DVec3::new(0.9923, 0.0, -0.1238).normalize();
+    let lugs = coverage
+        .iter()
+        .filter(|k| matches!(k.surface, Surface::Cylindrical { axis, radius, .. } if k.kept && axis.cross(pin).length() < 0.01 && radius > 12.0))
+        .count();
+    assert_eq!(lugs, 2, "{coverage:#?}");
+    for k in coverage.iter().filter(|k| k.kept) {
+        eprintln!("GE kept {}: {:?}, area {:.1}, covered {:.3}", k.name, k.surface, k.area, k.covered_fraction);
+    }
+}
