@@ -24,8 +24,8 @@ pub fn run(args: &StudyArgs, bars: &Bars) -> Result<String> {
     let ratios: Vec<String> = report
         .rows
         .iter()
-        .filter(|r| r.model == "reconstruction")
-        .map(|r| format!("{}: k ratio {:.3}, {:.2} % outside", r.load_case, r.k_ratio, 100.0 * r.outside_volume_fraction))
+        .filter(|r| r.model != "proposal")
+        .map(|r| format!("{} {}: k ratio {:.3}, {:.2} % outside", r.model, r.load_case, r.k_ratio, 100.0 * r.outside_volume_fraction))
         .collect();
     Ok(format!(
         "study {}: {} ({:.1} s) -> {}",

@@ -113,8 +113,10 @@ fn default_outside() -> f64 {
     0.005
 }
 
+/// One at a time: two at once measured slower on the shared 2-core machine (plate, 24
+/// evaluations: 46 s against 37 s at load 7), as each evaluation's FE already uses both cores.
 fn default_parallel() -> usize {
-    2
+    1
 }
 
 impl OptimizationSpec {

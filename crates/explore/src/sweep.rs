@@ -45,8 +45,9 @@ pub struct SweepSpec {
     pub parallel_evaluations: usize,
 }
 
+/// One at a time (see the optimization's default).
 fn default_parallel() -> usize {
-    2
+    1
 }
 
 impl SweepSpec {

@@ -114,6 +114,7 @@ objective = "sum_k"
 max_evaluations = 20
 outside_tolerance = 0.03
 fe = { element_size = 6.0, element = "tet4" }
+parallel_evaluations = 2
 
 [[optimization.variable]]
 kind = "radius_scale"
@@ -130,6 +131,7 @@ max = 2.0
 
 [sweep]
 fe = { element_size = 6.0, element = "tet4" }
+parallel_evaluations = 2
 [[sweep.parameter]]
 kind = "radius_scale"
 values = [0.9, 1.1]
@@ -198,9 +200,10 @@ fn plate_optimization_improves_within_limits_and_reruns_identically() {
     medialcad_cad::write_control_obj(&obj, &again.solid.control).unwrap();
     assert!(read(&obj) == read(&out.join("optimized/solid.obj")), "the edits file does not reproduce the optimized solid");
 
-    // A rerun writes byte-identical tables and STEP files.
+    // A rerun, here with one evaluation at a time, writes byte-identical tables and STEP files.
+    let serial = write_study(&dir, "plate_opt_serial.toml", &format!("name = \"plate_opt\"\n{}", study_text.replace("parallel_evaluations = 2", "parallel_evaluations = 1")));
     let second = dir.join("second");
-    run_study(&study, &second, &progress).unwrap();
+    run_study(&load_study(&serial).unwrap(), &second, &progress).unwrap();
     for file in ["optimization.csv", "table.csv", "sweep.csv", "reconstruction/model.step", "optimized/model.step"] {
         assert!(read(&out.join(file)) == read(&second.join("plate_opt").join(file)), "{file} differs between runs");
     }

@@ -51,7 +51,7 @@ impl MinimizeOptions {
             upper,
             start,
             max_evaluations,
-            parallel: 2,
+            parallel: 1,
             outer_iterations: 6,
             initial_step: 1.0,
             penalty: 10.0,
