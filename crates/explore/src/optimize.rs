@@ -319,6 +319,8 @@ struct Timings {
     parallel_evaluations: usize,
     optimization_wall_s: f64,
     mean_evaluation_s: f64,
+    /// Mean wall times of the stages of an evaluation: solid, union, FE, containment.
+    mean_stage_s: [f64; 4],
     evaluation_s: Vec<f64>,
     export_and_full_fe_s: f64,
 }
@@ -362,12 +364,14 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     csv.push('\n');
     let proposal_volume = context.proposal_part.signed_volume();
     let mut times = Vec::new();
+    let mut stages = [0.0; 4];
     for (i, e) in found.history.iter().enumerate() {
         let mut fields = vec![i.to_string(), e.outer.to_string()];
         fields.extend(e.x.iter().map(|&x| number(x)));
         match (measured.get(&bits(&e.x)), &e.value) {
             (Some((m, t)), Some((f, _))) => {
                 times.push(*t);
+                (0..4).for_each(|j| stages[j] += m.times[j]);
                 fields.extend([number(*f), number(m.containment.outside_fraction), number(m.volume / proposal_volume), (e.violation() <= 0.0).to_string()]);
                 fields.extend(m.cases.iter().map(|c| number(c.k)));
             }
@@ -391,6 +395,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         parallel_evaluations: spec.parallel_evaluations,
         optimization_wall_s: wall,
         mean_evaluation_s: times.iter().sum::<f64>() / times.len().max(1) as f64,
+        mean_stage_s: stages.map(|s| s / times.len().max(1) as f64),
         evaluation_s: times,
         export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
     };
@@ -400,14 +405,18 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     let _ = writeln!(md, "\n## Optimization\n");
     let _ = writeln!(
         md,
-        "Nelder-Mead (argmin) on sigmoid-mapped variables with an augmented Lagrangian; objective {:?} (1 = the proposal), outside volume at most {:.2} % of V{}; {} evaluations (at most {}), {:.1} s wall, {:.1} s per evaluation.\n",
+        "Nelder-Mead (argmin) on sigmoid-mapped variables with an augmented Lagrangian; objective {:?} (1 = the proposal), outside volume at most {:.2} % of V{}; {} evaluations (at most {}), {:.1} s wall, {:.1} s per evaluation (solid {:.2}, union {:.2}, FE {:.2}, containment {:.2} s).\n",
         spec.objective,
         100.0 * spec.outside_tolerance,
         if spec.volume_at_most_proposal { ", V at most the proposal's" } else { "" },
         found.history.len(),
         spec.max_evaluations,
         wall,
-        timings.mean_evaluation_s
+        timings.mean_evaluation_s,
+        timings.mean_stage_s[0],
+        timings.mean_stage_s[1],
+        timings.mean_stage_s[2],
+        timings.mean_stage_s[3]
     );
     let _ = writeln!(md, "| variable | min | max | start | best |\n|---|---|---|---|---|");
     for ((v, label), (s, b)) in spec.variables.iter().zip(&labels).zip(found.history[0].x.iter().zip(&best.x)) {

@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
 
 use medialcad_cage::Cage;
 use medialcad_fem::model::{ElementKind, FeModel};
@@ -163,6 +164,9 @@ pub struct Measured {
     pub containment: Containment,
     /// Volume of the limit surface.
     pub volume: f64,
+    /// Wall times in seconds: solid (edits, dilation, limit surface), union with the non-design
+    /// bodies, FE (remeshing, tet meshing, assembly, solution), containment.
+    pub times: [f64; 4],
 }
 
 /// Builds and measures designs of one study: the fixed cage (computed once), the study's solid
@@ -202,18 +206,27 @@ impl Designer<'_> {
     /// FE (at the evaluation settings) and containment of a built design joined to the
     /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
+        let start = Instant::now();
         let part = crate::run::with_bodies("design", &built.limit, self.bodies)?;
+        let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
         let cases = crate::run::part_fe(&self.model, &part, self.element_size, &out, &NoProgress);
         let _ = std::fs::remove_dir_all(&out);
+        let fe = start.elapsed().as_secs_f64() - union;
         let contained = containment(&part, self.space, self.containment_samples);
-        Ok(Measured { cases: cases?, containment: contained, volume: part.signed_volume() })
+        let times = [0.0, union, fe, start.elapsed().as_secs_f64() - union - fe];
+        Ok(Measured { cases: cases?, containment: contained, volume: part.signed_volume(), times })
     }
 
     /// Builds and measures the design `values`.
     pub fn evaluate(&self, values: &[f64]) -> Result<Measured, ExploreError> {
-        self.measure(&self.build(values)?)
+        let start = Instant::now();
+        let built = self.build(values)?;
+        let solid = start.elapsed().as_secs_f64();
+        let mut measured = self.measure(&built)?;
+        measured.times[0] = solid;
+        Ok(measured)
     }
 }
 
