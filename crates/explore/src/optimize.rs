@@ -276,6 +276,8 @@ struct StudyProblem<'a> {
     outside_tolerance: f64,
     volume_limit: Option<f64>,
     measured: Mutex<BTreeMap<Vec<u64>, (Measured, f64)>>,
+    /// Why evaluations failed, by parameter vector.
+    failures: Mutex<BTreeMap<Vec<u64>, String>>,
 }
 
 impl StudyProblem<'_> {
@@ -303,7 +305,15 @@ fn bits(x: &[f64]) -> Vec<u64> {
 impl Problem for StudyProblem<'_> {
     fn evaluate(&self, x: &[f64]) -> Option<(f64, Vec<f64>)> {
         let start = Instant::now();
-        let m = self.designer.evaluate(x).ok()?;
+        let m = match self.designer.evaluate(x) {
+            Ok(m) => m,
+            Err(e) => {
+                if let Ok(mut f) = self.failures.lock() {
+                    f.insert(bits(x), e.to_string());
+                }
+                return None;
+            }
+        };
         let value = (self.objective_of(&m.cases), self.constraints_of(&m));
         if let Ok(mut map) = self.measured.lock() {
             map.insert(bits(x), (m, start.elapsed().as_secs_f64()));
@@ -323,6 +333,8 @@ struct Timings {
     mean_stage_s: [f64; 4],
     evaluation_s: Vec<f64>,
     export_and_full_fe_s: f64,
+    /// Failed evaluations and why.
+    failures: Vec<(usize, String)>,
 }
 
 /// Runs `[optimization]` (see the module docs) and returns its report part.
@@ -345,6 +357,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         outside_tolerance: spec.outside_tolerance,
         volume_limit: spec.volume_at_most_proposal.then(|| context.proposal_part.signed_volume()),
         measured: Mutex::new(BTreeMap::new()),
+        failures: Mutex::new(BTreeMap::new()),
     };
     let lower = spec.variables.iter().map(|v| v.min).collect();
     let upper = spec.variables.iter().map(|v| v.max).collect();
@@ -356,7 +369,12 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     let wall = start_time.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&scratch);
 
+    if found.history.is_empty() {
+        return Err(ExploreError::Input("optimization: the budget allows no evaluation".into()));
+    }
     let measured = problem.measured.into_inner().unwrap_or_default();
+    let failed = problem.failures.into_inner().unwrap_or_default();
+    let failures: Vec<(usize, String)> = found.history.iter().enumerate().filter_map(|(i, e)| failed.get(&bits(&e.x)).map(|m| (i, m.clone()))).collect();
     let cases: Vec<String> = context.proposal_rows().iter().map(|r| r.load_case.clone()).collect();
     let labels: Vec<String> = targets.iter().map(Target::label).collect();
     let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible", labels.join(","));
@@ -386,6 +404,10 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     plot.write_png(&plot_path).map_err(|e| ExploreError::Input(e.to_string()))?;
 
     let best = &found.history[found.best];
+    if best.value.is_none() {
+        let first = failures.first().map_or(String::new(), |(_, m): &(usize, String)| m.clone());
+        return Err(ExploreError::Input(format!("optimization: every evaluation failed (the first: {first})")));
+    }
     let export_start = Instant::now();
     progress.begin("optimized design", None);
     let rows = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
@@ -398,6 +420,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         mean_stage_s: stages.map(|s| s / times.len().max(1) as f64),
         evaluation_s: times,
         export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
+        failures,
     };
     crate::report::write_json(&context.dir.join("optimization.json"), &timings)?;
 
@@ -430,6 +453,9 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         found.best,
         if best.violation() <= 0.0 { "feasible" } else { "infeasible" }
     );
+    if !timings.failures.is_empty() {
+        let _ = writeln!(md, "\n{} evaluations failed (the first: {}); all are listed in `optimization.json`.", timings.failures.len(), timings.failures[0].1);
+    }
     Ok(ReportPart { rows, markdown: md, figures: vec![("Optimization: objective per evaluation and best feasible so far".into(), plot_path)] })
 }
 
