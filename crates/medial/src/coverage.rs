@@ -20,7 +20,8 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
-use crate::types::{edges_with_isolated, MedialMesh};
+use crate::medial_surface::Subcomplex;
+use crate::types::add_isolated_edges;
 use crate::voronoi::Voronoi;
 
 /// Welded balls tried as containers of a pole ball: the nearest centres to the pole.
@@ -29,21 +30,21 @@ const NEAREST: NonZeroUsize = match NonZeroUsize::new(8) {
     None => unreachable!(),
 };
 
-/// Adds to `mesh` (whose vertex `i` is the Voronoi vertex of tetrahedron `tets[i]`) the inner
-/// poles (`poles[s]`: the pole tetrahedron of sample `s`) of the samples no vertex of `mesh`
-/// touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among the 8 nearest centres
+/// Adds to the `welded` surface (its mesh, vertex tetrahedra and edge face counts kept up to
+/// date) the inner poles (`poles[s]`: the pole tetrahedron of sample `s`) of the samples no
+/// vertex of the mesh touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among the 8 nearest centres
 /// contains up to `tolerance` (`|p - c| + r_p <= r + tolerance`), with the edges of
 /// `surface_edges` between two such samples as isolated edges. Returns the number of samples
 /// filled. Deterministic: samples in index order.
 pub fn add_uncovered_poles(
-    mesh: &mut MedialMesh,
-    tets: &mut Vec<u32>,
+    welded: &mut Subcomplex,
     del: &Delaunay,
     vor: &Voronoi,
     poles: &[Option<u32>],
     surface_edges: &[[u32; 2]],
     tolerance: f64,
 ) -> usize {
+    let Subcomplex { mesh, tets, face_counts } = welded;
     let n = poles.len();
     let mut covered = vec![false; n];
     for t in &mesh.touching {
@@ -105,9 +106,7 @@ pub fn add_uncovered_poles(
                 (va != u32::MAX && vb != u32::MAX && va != vb).then_some([va, vb])
             })
             .collect();
-        let mut all = mesh.edges.clone();
-        all.extend(extra);
-        mesh.edges = edges_with_isolated(&[], &all);
+        add_isolated_edges(&mut mesh.edges, face_counts, &extra);
     }
     filled
 }

@@ -1,15 +1,14 @@
-//! 3D Delaunay tetrahedralization of the surface samples with TetGen (through `tritet`), and the
-//! tetrahedron adjacency computed by sorting faces (TetGen's Delaunay output has no neighbours).
+//! 3D Delaunay tetrahedralization of the surface samples with TetGen (through `tritet`), with
+//! the two sample-indexed tables the MAT walks on (TetGen's Delaunay output has neither): the
+//! tetrahedra incident to each sample and the Delaunay graph (each sample's Delaunay
+//! neighbours), both as compressed rows built by counting, not by hashing.
 
 use glam::DVec3;
-use rayon::prelude::*;
 use medialcad_mesh::sync::TETGEN_LOCK;
 use tritet::Tetgen;
 
+use crate::graph::Adjacency;
 use crate::MedialError;
-
-/// Marker of a tetrahedron face on the convex hull (no neighbour across it).
-pub const HULL: u32 = u32::MAX;
 
 /// A Delaunay tetrahedralization of sample points (paper section 3.2: the dual of the Voronoi
 /// diagram whose vertices are the medial ball candidates).
@@ -17,21 +16,29 @@ pub const HULL: u32 = u32::MAX;
 pub struct Delaunay {
     /// The tetrahedra as indices of the input points.
     pub tets: Vec<[u32; 4]>,
-    /// `neighbours[t][k]`: the tetrahedron across the face opposite local vertex `k`, or [`HULL`].
-    pub neighbours: Vec<[u32; 4]>,
+    /// Row `s`: the tetrahedra incident to sample `s`, ascending (the Voronoi vertices of its cell).
+    pub incident: Adjacency,
+    /// Row `s`: the Delaunay neighbours of sample `s`, ascending (empty for dropped duplicates).
+    pub graph: Adjacency,
 }
 
-/// The Delaunay tetrahedralization of `points` by TetGen (`generate_delaunay`), with adjacency.
-/// TetGen drops (near-)duplicate points; its output points are mapped back to the input by
-/// their exact coordinates, so dropped points are simply in no tetrahedron. Errors when TetGen
-/// fails, returns no tetrahedra or returns a point that is not an input point.
-pub fn delaunay(points: &[DVec3]) -> Result<Delaunay, MedialError> {
-    if points.len() < 4 {
-        return Err(MedialError::TooFewSamples(points.len()));
+impl Delaunay {
+    /// The tables of [`Delaunay`] for the tetrahedra `tets` of `n_points` points (both built at
+    /// once: their scatter passes are sequential).
+    pub fn from_tets(n_points: usize, tets: Vec<[u32; 4]>) -> Self {
+        let (incident, graph) =
+            rayon::join(|| Adjacency::from_cells(n_points, &tets), || Adjacency::from_cell_neighbours(n_points, &tets));
+        Self { tets, incident, graph }
     }
-    let tets = tetgen_tetrahedra(points)?;
-    let neighbours = tet_neighbours(&tets);
-    Ok(Delaunay { tets, neighbours })
+}
+
+/// The Delaunay tetrahedralization of `points` by TetGen (`generate_delaunay`), with the
+/// incidence and graph tables. TetGen drops (near-)duplicate points; its output points are
+/// mapped back to the input by their exact coordinates, so dropped points are simply in no
+/// tetrahedron. Errors when TetGen fails, returns no tetrahedra or returns a point that is not an
+/// input point.
+pub fn delaunay(points: &[DVec3]) -> Result<Delaunay, MedialError> {
+    Ok(Delaunay::from_tets(points.len(), tetgen_tetrahedra(points)?))
 }
 
 /// The bare TetGen Delaunay (`generate_delaunay`, under the process-wide
@@ -76,48 +83,6 @@ pub fn tetgen_tetrahedra(points: &[DVec3]) -> Result<Vec<[u32; 4]>, MedialError>
         .collect())
 }
 
-/// The vertices of the face of `tet` opposite local vertex `k`, sorted.
-pub fn opposite_face(tet: &[u32; 4], k: usize) -> [u32; 3] {
-    let mut f = [tet[(k + 1) % 4], tet[(k + 2) % 4], tet[(k + 3) % 4]];
-    f.sort_unstable();
-    f
-}
-
-/// Face adjacency of tetrahedra: the faces are bucketed by their smallest vertex and sorted by
-/// the other two inside each bucket ([`crate::graph::bucket_sort`]); equal neighbours in a
-/// bucket are the two sides of one interior face. O(n log d) for bucket size d.
-fn tet_neighbours(tets: &[[u32; 4]]) -> Vec<[u32; 4]> {
-    let faces: Vec<(u32, ([u32; 2], u32))> = tets
-        .par_iter()
-        .enumerate()
-        .flat_map_iter(|(t, tet)| {
-            (0..4).map(move |k| {
-                let f = opposite_face(tet, k);
-                (f[0], ([f[1], f[2]], 4 * t as u32 + k as u32))
-            })
-        })
-        .collect();
-    let n = tets.iter().flatten().map(|&v| v as usize + 1).max().unwrap_or(0);
-    let (offsets, sorted) = crate::graph::bucket_sort(n, &faces);
-    let mut neighbours = vec![[HULL; 4]; tets.len()];
-    for a in 0..n {
-        let row = &sorted[offsets[a]..offsets[a + 1]];
-        let mut i = 0;
-        while i < row.len() {
-            if i + 1 < row.len() && row[i].0 == row[i + 1].0 {
-                let (t0, k0) = ((row[i].1 / 4) as usize, (row[i].1 % 4) as usize);
-                let (t1, k1) = ((row[i + 1].1 / 4) as usize, (row[i + 1].1 % 4) as usize);
-                neighbours[t0][k0] = t1 as u32;
-                neighbours[t1][k1] = t0 as u32;
-                i += 2;
-            } else {
-                i += 1;
-            }
-        }
-    }
-    neighbours
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,18 +104,30 @@ mod tests {
             })
             .sum();
         assert!((vol - 1.0).abs() < 1e-12);
-        // Every interior face is shared by exactly two tets, symmetric adjacency.
-        for (t, nb) in d.neighbours.iter().enumerate() {
-            for (k, &n) in nb.iter().enumerate() {
-                if n != HULL {
-                    let back = d.neighbours[n as usize].iter().position(|&m| m as usize == t);
-                    let k2 = back.expect("symmetric adjacency");
-                    assert_eq!(opposite_face(&d.tets[t], k), opposite_face(&d.tets[n as usize], k2));
-                }
+        // The incidence rows list exactly the tetrahedra of each point; the graph rows exactly
+        // the points sharing a tetrahedron with it, symmetrically.
+        for (s, row) in (0..pts.len()).map(|s| (s as u32, d.incident.neighbours(s))) {
+            let expected: Vec<u32> = (0..d.tets.len() as u32).filter(|&t| d.tets[t as usize].contains(&s)).collect();
+            assert_eq!(row, expected.as_slice());
+            for &v in d.graph.neighbours(s as usize) {
+                assert!(d.graph.neighbours(v as usize).contains(&s));
+                assert!(row.iter().any(|&t| d.tets[t as usize].contains(&v)));
             }
         }
-        let hull_faces = d.neighbours.iter().flatten().filter(|&&n| n == HULL).count();
-        assert_eq!(hull_faces, 12, "a cube hull has 12 triangles");
+        // The centre sees all eight corners; a cube hull has 12 triangles (faces of one tet).
+        assert_eq!(d.graph.neighbours(8).len(), 8);
+        let mut faces: Vec<[u32; 3]> = d
+            .tets
+            .iter()
+            .flat_map(|t| (0..4).map(move |k| {
+                let mut f = [t[(k + 1) % 4], t[(k + 2) % 4], t[(k + 3) % 4]];
+                f.sort_unstable();
+                f
+            }))
+            .collect();
+        faces.sort_unstable();
+        let single = faces.iter().filter(|f| faces.iter().filter(|g| g == f).count() == 1).count();
+        assert_eq!(single, 12, "a cube hull has 12 triangles");
     }
 
     #[test]

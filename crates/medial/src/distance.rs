@@ -3,6 +3,9 @@
 use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
+use crate::delaunay::Delaunay;
+use crate::graph::Adjacency;
+
 /// Nearest-sample distance queries over a k-d tree of the samples.
 pub struct SampleDistance {
     tree: ImmutableKdTree<f64, 3>,
@@ -32,40 +35,36 @@ impl SampleDistance {
 /// than a k-d tree or BVH query from deep inside the shape.
 pub struct DelaunayWalk<'a> {
     points: &'a [DVec3],
-    tets: &'a [[u32; 4]],
-    /// Per sample, its incident tetrahedra (CSR, see `poles::vertex_tets`).
-    offsets: Vec<usize>,
-    items: Vec<u32>,
+    /// The Delaunay neighbours of each sample ([`Delaunay::graph`]).
+    graph: &'a Adjacency,
+    /// A sample in some tetrahedron (the start without a usable hint).
+    fallback: Option<u32>,
 }
 
 impl<'a> DelaunayWalk<'a> {
-    /// The walk over the Delaunay tetrahedra `tets` of `points`.
-    pub fn new(points: &'a [DVec3], tets: &'a [[u32; 4]]) -> Self {
-        let (offsets, items) = crate::poles::vertex_tets(points.len(), tets);
-        Self { points, tets, offsets, items }
+    /// The walk over the Delaunay graph of `points`.
+    pub fn new(points: &'a [DVec3], del: &'a Delaunay) -> Self {
+        Self { points, graph: &del.graph, fallback: del.tets.first().map(|t| t[0]) }
     }
 
     /// Distance from `c` to its nearest sample, walking from the nearest of `starts` (indices out
     /// of range or of samples in no tetrahedron are skipped; without a usable start the walk
     /// begins at a vertex of the first tetrahedron). `f64::INFINITY` without tetrahedra.
     pub fn distance(&self, c: DVec3, starts: &[u32]) -> f64 {
-        let usable = |s: u32| (s as usize) < self.points.len() && self.offsets[s as usize] < self.offsets[s as usize + 1];
+        let usable = |s: u32| (s as usize) < self.points.len() && !self.graph.neighbours(s as usize).is_empty();
         let d2 = |s: u32| self.points[s as usize].distance_squared(c);
         let first = starts.iter().copied().filter(|&s| usable(s)).min_by(|&a, &b| d2(a).total_cmp(&d2(b)).then(a.cmp(&b)));
-        let Some(mut best) = first.or_else(|| self.tets.first().map(|t| t[0])) else {
+        let Some(mut best) = first.or(self.fallback) else {
             return f64::INFINITY;
         };
         let mut best_d2 = d2(best);
         loop {
             let current = best;
-            let (lo, hi) = (self.offsets[current as usize], self.offsets[current as usize + 1]);
-            for &t in &self.items[lo..hi] {
-                for &v in &self.tets[t as usize] {
-                    let dv = d2(v);
-                    if dv < best_d2 {
-                        best_d2 = dv;
-                        best = v;
-                    }
+            for &v in self.graph.neighbours(current as usize) {
+                let dv = d2(v);
+                if dv < best_d2 {
+                    best_d2 = dv;
+                    best = v;
                 }
             }
             if best == current {
@@ -84,7 +83,7 @@ mod tests {
         let mut rng = medialcad_mesh::geometry::SplitMix64::new(3);
         let pts: Vec<DVec3> = (0..400).map(|_| DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64())).collect();
         let del = crate::delaunay::delaunay(&pts).expect("delaunay");
-        let walk = DelaunayWalk::new(&pts, &del.tets);
+        let walk = DelaunayWalk::new(&pts, &del);
         let kd = SampleDistance::new(&pts);
         for i in 0..200 {
             let c = DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 1.2 - DVec3::splat(0.1);

@@ -6,7 +6,8 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// Sorted neighbour lists of `len()` vertices in one flat array.
+/// Sorted neighbour lists of `len()` vertices in one flat array (also used for other
+/// compressed rows: the cells incident to each vertex, the members of each cluster).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Adjacency {
     /// `offsets[v]..offsets[v + 1]` is the range of vertex `v` in `items`.
@@ -54,6 +55,92 @@ impl Adjacency {
         Self { offsets, items }
     }
 
+    /// Row `v`: the indices of the cells (tetrahedra, triangles, ...) that contain `v`, ascending;
+    /// vertex indices `>= n` are ignored. Counting sort, no per-row allocation.
+    pub fn from_cells<const K: usize>(n: usize, cells: &[[u32; K]]) -> Self {
+        let mut offsets = vec![0usize; n + 1];
+        for &v in cells.iter().flatten().filter(|&&v| (v as usize) < n) {
+            offsets[v as usize + 1] += 1;
+        }
+        for i in 0..n {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut items = vec![0u32; offsets[n]];
+        for (c, cell) in cells.iter().enumerate() {
+            for &v in cell.iter().filter(|&&v| (v as usize) < n) {
+                items[fill[v as usize]] = c as u32;
+                fill[v as usize] += 1;
+            }
+        }
+        Self { offsets, items }
+    }
+
+    /// Row `v`: the other vertices of the cells that contain `v`, ascending and unique (for
+    /// tetrahedra: the Delaunay graph). The cells' other corners are scattered into the rows in
+    /// one pass over the cells (sequential reads), then each row is sorted and deduplicated in
+    /// parallel. Vertex indices `>= n` are ignored.
+    pub fn from_cell_neighbours<const K: usize>(n: usize, cells: &[[u32; K]]) -> Self {
+        let inside = |v: u32| (v as usize) < n;
+        let mut starts = vec![0usize; n + 1];
+        for &v in cells.iter().flatten().filter(|&&v| inside(v)) {
+            starts[v as usize + 1] += K - 1;
+        }
+        for i in 0..n {
+            starts[i + 1] += starts[i];
+        }
+        let mut fill = starts.clone();
+        let mut items = vec![0u32; starts[n]];
+        for cell in cells {
+            for (k, &v) in cell.iter().enumerate().filter(|&(_, &v)| inside(v)) {
+                for (m, &w) in cell.iter().enumerate() {
+                    if m != k {
+                        items[fill[v as usize]] = w;
+                        fill[v as usize] += 1;
+                    }
+                }
+            }
+        }
+        let unique: Vec<&[u32]> = split_rows_mut(&mut items, &starts)
+            .into_par_iter()
+            .with_min_len(256)
+            .enumerate()
+            .map(|(v, row)| {
+                row.sort_unstable();
+                let mut len = 0;
+                for i in 0..row.len() {
+                    if row[i] as usize != v && (len == 0 || row[len - 1] != row[i]) {
+                        row[len] = row[i];
+                        len += 1;
+                    }
+                }
+                &row[..len]
+            })
+            .collect();
+        Self::from_rows(&unique)
+    }
+
+    /// Rows from their offsets (ascending from 0, `n + 1` of them, the last `items.len()`) and
+    /// items.
+    pub(crate) fn from_parts(offsets: Vec<usize>, items: Vec<u32>) -> Self {
+        debug_assert!(offsets.first() == Some(&0) && offsets.last() == Some(&items.len()));
+        Self { offsets, items }
+    }
+
+    /// Rows given one by one, in order.
+    pub fn from_rows<R: AsRef<[u32]>>(rows: &[R]) -> Self {
+        let mut offsets = Vec::with_capacity(rows.len() + 1);
+        offsets.push(0);
+        for r in rows {
+            offsets.push(offsets[offsets.len() - 1] + r.as_ref().len());
+        }
+        let mut items = Vec::with_capacity(offsets[rows.len()]);
+        for r in rows {
+            items.extend_from_slice(r.as_ref());
+        }
+        Self { offsets, items }
+    }
+
     /// The edge adjacency of a triangle mesh with `n` vertices (sorted unique neighbours, the
     /// same lists as `medialcad_mesh::topology::vertex_neighbours`).
     pub fn from_triangles(n: usize, triangles: &[[u32; 3]]) -> Self {
@@ -82,13 +169,7 @@ impl Adjacency {
     /// any slice of indices), in parallel.
     pub fn map_rows<'a>(&'a self, select: impl Fn(usize, &'a [u32]) -> &'a [u32] + Sync) -> Self {
         let rows: Vec<&[u32]> = (0..self.len()).into_par_iter().map(|v| select(v, self.neighbours(v))).collect();
-        let mut offsets = Vec::with_capacity(rows.len() + 1);
-        offsets.push(0);
-        for r in &rows {
-            offsets.push(offsets[offsets.len() - 1] + r.len());
-        }
-        let items = rows.concat();
-        Self { offsets, items }
+        Self::from_rows(&rows)
     }
 }
 
@@ -98,10 +179,12 @@ impl Adjacency {
 /// so the result is deterministic and independent of the thread count.
 pub fn umbrella_smooth(positions: &mut [DVec3], adjacency: &Adjacency, iterations: usize, factors: &[f64]) {
     let mut buffer = positions.to_vec();
+    // The steps alternate between the two arrays instead of copying back after each.
+    let mut in_buffer = false;
     for _ in 0..iterations {
         for &factor in factors {
-            let src: &[DVec3] = positions;
-            buffer.par_iter_mut().enumerate().with_min_len(1024).for_each(|(v, out)| {
+            let (src, dst): (&[DVec3], &mut [DVec3]) = if in_buffer { (&buffer, positions) } else { (positions, &mut buffer) };
+            dst.par_iter_mut().enumerate().with_min_len(1024).for_each(|(v, out)| {
                 let p = src[v];
                 let nb = adjacency.neighbours(v);
                 *out = if nb.is_empty() {
@@ -111,8 +194,11 @@ pub fn umbrella_smooth(positions: &mut [DVec3], adjacency: &Adjacency, iteration
                     p + factor * (sum / nb.len() as f64 - p)
                 };
             });
-            positions.copy_from_slice(&buffer);
+            in_buffer = !in_buffer;
         }
+    }
+    if in_buffer {
+        positions.copy_from_slice(&buffer);
     }
 }
 
@@ -138,15 +224,21 @@ pub(crate) fn bucket_sort<T: Copy + Ord + Send + Sync + Default>(n: usize, items
             fill[b as usize] += 1;
         }
     }
-    let mut rest: &mut [T] = &mut keys;
-    let mut slices = Vec::with_capacity(n);
-    for v in 0..n {
-        let (head, tail) = rest.split_at_mut(offsets[v + 1] - offsets[v]);
-        slices.push(head);
+    split_rows_mut(&mut keys, &offsets).par_iter_mut().with_min_len(256).for_each(|s| s.sort_unstable());
+    (offsets, keys)
+}
+
+/// `items` cut into the rows `offsets[v]..offsets[v + 1]` (offsets ascending from 0, the last
+/// one at most `items.len()`), for filling or sorting rows in parallel.
+pub(crate) fn split_rows_mut<'a, T>(items: &'a mut [T], offsets: &[usize]) -> Vec<&'a mut [T]> {
+    let mut rest = items;
+    let mut rows = Vec::with_capacity(offsets.len().saturating_sub(1));
+    for w in offsets.windows(2) {
+        let (head, tail) = std::mem::take(&mut rest).split_at_mut(w[1] - w[0]);
+        rows.push(head);
         rest = tail;
     }
-    slices.par_iter_mut().with_min_len(256).for_each(|s| s.sort_unstable());
-    (offsets, keys)
+    rows
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ pub mod error;
 pub mod graph;
 pub mod ma_format;
 pub mod medial_surface;
+pub mod near;
 pub mod ply;
 pub mod poles;
 pub mod postprocess;
@@ -116,6 +117,12 @@ fn validate(surface: &TriMesh) -> Result<(), MedialError> {
     Ok(())
 }
 
+/// Mean length of the `edges` over `positions` (0 without edges), summed in edge order.
+fn mean_length(positions: &[glam::DVec3], edges: &[[u32; 2]]) -> f64 {
+    let sum: f64 = edges.iter().map(|&[a, b]| positions[a as usize].distance(positions[b as usize])).sum();
+    if edges.is_empty() { 0.0 } else { sum / edges.len() as f64 }
+}
+
 /// Runs one named stage under `progress` and records its time.
 fn stage<T>(progress: &dyn Progress, stats: &mut MedialStats, name: &'static str, f: impl FnOnce() -> T) -> T {
     progress.begin(name, None);
@@ -131,8 +138,9 @@ fn stage<T>(progress: &dyn Progress, stats: &mut MedialStats, name: &'static str
 pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Progress) -> Result<MedialResult, MedialError> {
     validate(surface)?;
     let mut stats = MedialStats { samples: surface.positions.len(), ..Default::default() };
-    let mean_edge = surface.mean_edge_length();
-    let neighbours = graph::Adjacency::from_triangles(surface.positions.len(), &surface.triangles);
+    // The surface edges give the smoothing neighbours and the pole mesh's edges.
+    let surface_edges = types::edges_with_isolated(&surface.triangles, &[]);
+    let neighbours = graph::Adjacency::from_sorted_edges(surface.positions.len(), &surface_edges);
     let smoothed = stage(progress, &mut stats, "pre-smoothing", || {
         TriMesh::new(
             samples::smooth_samples(&surface.positions, &neighbours, options.pre_smooth_iterations, options.pre_smoothing),
@@ -140,13 +148,19 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         )
     });
     let points = &smoothed.positions;
-    // TetGen runs on one thread under its lock: the normals and the BVH of the inside test are
-    // built on the other threads meanwhile.
+    // TetGen runs on one thread under its lock: the work that does not need the tetrahedra
+    // (normals and BVH of the inside test, the mean edge length) runs on the others meanwhile.
+    let mean_edge = mean_length(&surface.positions, &surface_edges);
+    // TetGen runs on one thread under its lock: the normals and the BVH of the inside test, which
+    // do not need the tetrahedra, are built on the other threads meanwhile.
     let (del, (normals, bvh)) = stage(progress, &mut stats, "delaunay", || {
-        rayon::join(|| delaunay::delaunay(points), || (samples::area_weighted_normals(&smoothed), TriangleBvh::new(&smoothed)))
+        rayon::join(
+            || delaunay::delaunay(points),
+            || rayon::join(|| samples::area_weighted_normals(&smoothed), || TriangleBvh::new(&smoothed)),
+        )
     });
     let del = del?;
-    let nearest = distance::DelaunayWalk::new(points, &del.tets);
+    let nearest = distance::DelaunayWalk::new(points, &del);
     let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &nearest, &bvh));
     stats.tetrahedra = del.tets.len();
     stats.inside_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Inside).count();
@@ -158,7 +172,7 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     let radius_at = |c: glam::DVec3, touching: &[u32]| nearest.distance(c, touching);
     let (pole_tets, pole_mesh) = stage(progress, &mut stats, "poles", || {
         let pole_tets = poles::inner_poles(points.len(), &del, &vor);
-        let mesh = poles::pole_mesh(points, &surface.triangles, &neighbours, &del, &vor, &pole_tets, &radius_at);
+        let mesh = poles::pole_mesh(points, (&surface.triangles, &surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
         (pole_tets, mesh)
     });
     let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
@@ -169,14 +183,14 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     };
     let raw = stage(progress, &mut stats, "medial surface", || {
         let cycles = medial_surface::select_faces(points, &del, &vor, &criteria);
-        let (mut mesh, mut tets) = medial_surface::faces_to_mesh(&del, &vor, &cycles);
-        let filled = coverage::add_uncovered_poles(&mut mesh, &mut tets, &del, &vor, &pole_tets, &poles.edges, mean_edge);
-        (cycles.len(), filled, mesh)
+        let mut welded = medial_surface::faces_to_mesh(&del, &vor, &cycles);
+        let filled = coverage::add_uncovered_poles(&mut welded, &del, &vor, &pole_tets, &poles.edges, mean_edge);
+        (cycles.len(), filled, welded)
     });
     stats.voronoi_faces = raw.0;
     stats.pole_filled_samples = raw.1;
     let medial = stage(progress, &mut stats, "post-processing", || {
-        postprocess::postprocess(&raw.2, options.post_smooth_iterations, options.merge_fraction * mean_edge, &radius_at)
+        postprocess::postprocess(&raw.2.mesh, &raw.2.face_counts, options.post_smooth_iterations, options.merge_fraction * mean_edge, &radius_at)
     });
     Ok(MedialResult { samples: smoothed.positions, poles, medial, stats })
 }

@@ -20,13 +20,12 @@
 //! triangulated as a fan. Vertices are Voronoi vertices, shared between faces: that sharing is
 //! the welding. Radius = circumradius, touching samples = the tetrahedron's four samples.
 
-use std::sync::atomic::{AtomicU32, Ordering};
-
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::delaunay::{Delaunay, HULL};
-use crate::types::{edges_with_isolated, MedialMesh};
+use crate::delaunay::Delaunay;
+use crate::graph::Adjacency;
+use crate::types::{edges_and_face_counts, MedialMesh};
 use crate::voronoi::{VertexClass, Voronoi};
 
 /// The local vertex pairs of a tetrahedron's six edges.
@@ -41,116 +40,140 @@ pub struct FaceCriteria {
     pub min_separation_angle: f64,
 }
 
-/// Walks the tetrahedra around the Delaunay edge `(a, b)` of tetrahedron `t` in cyclic order,
-/// calling `visit` on each (starting with `t`). Returns false, possibly after some visits, when
-/// the edge is on the hull (unbounded Voronoi face), `t` is not the smallest index of the cycle
-/// (so that each edge is reported once) or the walk meets a tetrahedron `reject`s.
-fn walk_edge(del: &Delaunay, t: usize, a: u32, b: u32, reject: impl Fn(usize) -> bool, mut visit: impl FnMut(u32)) -> bool {
-    let tet = &del.tets[t];
-    let mut others = tet.iter().copied().filter(|&v| v != a && v != b);
-    let (Some(mut keep), Some(mut exit)) = (others.next(), others.next()) else {
-        return false;
+/// A tetrahedron around a Delaunay edge `(a, b)` with its two other vertices in its own order.
+type Around = (u32, [u32; 2]);
+
+/// The Voronoi face dual to the Delaunay edge `(a, b)` as a cycle of tetrahedra, pushed onto
+/// `cycle`, if it is a selected face; `around` is scratch space. The tetrahedra around the edge
+/// are those of `a`'s incident row (`incident`: index, vertices, inside) that contain `b`. The
+/// cycle starts at the smallest one, `t`, and leaves it through its face with `a`, `b` and the
+/// first other vertex of `t` (the order of the adjacency walk it replaces); each step
+/// enters a tetrahedron through one of its other vertices and leaves through the second. The
+/// face is selected when every tetrahedron is inside, the cycle closes (the edge is not on the
+/// hull, where the tetrahedra form an open fan) and some vertex sees `a` and `b` at least at the
+/// separation angle (`cos_min`). Returns the key `6 t + e` (`e`: the edge's index in
+/// [`TET_EDGES`] of `t`) of a selected face.
+fn dual_face(
+    incident: &[(u32, [u32; 4], bool)],
+    vor: &Voronoi,
+    points: &[DVec3],
+    (a, b): (u32, u32),
+    cos_min: f64,
+    around: &mut Vec<Around>,
+    cycle: &mut Vec<u32>,
+) -> Option<u64> {
+    around.clear();
+    let mut first = None;
+    for &(t, tet, inside) in incident {
+        if tet.contains(&b) {
+            if !inside {
+                return None;
+            }
+            first.get_or_insert(tet);
+            let mut others = tet.into_iter().filter(|&v| v != a && v != b);
+            around.push((t, [others.next()?, others.next()?]));
+        }
+    }
+    let &(t, [mut leave, _]) = around.first()?;
+    let tet = first?;
+    let (i, j) = {
+        let (i, j) = (tet.iter().position(|&v| v == a)?, tet.iter().position(|&v| v == b)?);
+        (i.min(j), i.max(j))
     };
-    visit(t as u32);
-    let mut cur = t;
-    // Around an edge there are rarely more than a few dozen tetrahedra; the bound only guards
-    // against inconsistent adjacency.
-    for _ in 0..4096 {
-        let Some(k) = del.tets[cur].iter().position(|&v| v == exit) else {
-            return false;
-        };
-        let next = del.neighbours[cur][k];
-        if next == HULL {
-            return false;
+    let e = TET_EDGES.iter().position(|&p| p == (i, j))?;
+    let (pa, pb) = (points[tet[i] as usize], points[tet[j] as usize]);
+    let start = cycle.len();
+    let (mut cur, mut wide) = (t, false);
+    for _ in 0..around.len() {
+        cycle.push(cur);
+        if !wide {
+            let c = vor.centres[cur as usize];
+            let (u, w) = (pa - c, pb - c);
+            wide = u.dot(w) <= cos_min * u.length() * w.length();
         }
-        let next = next as usize;
+        let next = around.iter().find(|&&(s, o)| s != cur && o.contains(&leave));
+        let Some(&(next, o)) = next else { break };
         if next == t {
-            return true;
+            if wide {
+                return Some(6 * t as u64 + e as u64);
+            }
+            break;
         }
-        if next < t || reject(next) {
-            return false;
-        }
-        let Some(new) = del.tets[next].iter().copied().find(|&v| v != a && v != b && v != keep) else {
-            return false;
-        };
-        // Entered `next` through the face (a, b, keep); leave through the face (a, b, new).
-        exit = keep;
-        keep = new;
-        visit(next as u32);
+        leave = if o[0] == leave { o[1] } else { o[0] };
         cur = next;
     }
-    false
+    cycle.truncate(start);
+    None
 }
 
-/// The selected Voronoi faces as cycles of tetrahedra, in tetrahedron and edge order. Two
-/// parallel passes: the first walks every candidate edge without allocating and marks the
-/// selected ones per tetrahedron, the second collects the marked cycles.
-pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Vec<Vec<u32>> {
+/// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by their
+/// smallest tetrahedron and then by the edge's index in it. One parallel pass over the
+/// Delaunay edges `(a, b)`, `a < b`, from the graph rows: the cheap length test first, then the
+/// walk of [`dual_face`]; the selected faces are then put in order by a sort of unique keys.
+pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Adjacency {
     let cos_min = criteria.min_separation_angle.cos();
-    let outside = |t: usize| vor.class[t] != VertexClass::Inside;
-    let masks: Vec<u8> = (0..del.tets.len())
+    type Found = (Vec<(u64, u32, u32)>, Vec<u32>);
+    type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>);
+    let parts: Vec<Found> = (0..del.graph.len() as u32)
         .into_par_iter()
-        .with_min_len(1024)
-        .map(|t| {
-            if outside(t) {
-                return 0;
-            }
-            let tet = del.tets[t];
-            let mut mask = 0u8;
-            for (e, &(i, j)) in TET_EDGES.iter().enumerate() {
-                let (a, b) = (tet[i], tet[j]);
-                let (pa, pb) = (points[a as usize], points[b as usize]);
-                if pa.distance(pb) < criteria.min_edge_length {
-                    continue;
-                }
-                let mut wide = false;
-                let closed = walk_edge(del, t, a, b, outside, |v| {
-                    if !wide {
-                        let c = vor.centres[v as usize];
-                        let (u, w) = (pa - c, pb - c);
-                        wide = u.dot(w) <= cos_min * u.length() * w.length();
+        .with_min_len(256)
+        .fold(
+            || (Scratch::default(), Found::default()),
+            |((mut incident, mut around, mut cycle), (mut keys, mut flat)), a| {
+                let pa = points[a as usize];
+                incident.clear();
+                for b in del.graph.neighbours(a as usize).iter().filter(|&&b| b > a) {
+                    if pa.distance(points[*b as usize]) < criteria.min_edge_length {
+                        continue;
                     }
-                });
-                if closed && wide {
-                    mask |= 1 << e;
+                    if incident.is_empty() {
+                        let row = del.incident.neighbours(a as usize);
+                        incident.extend(row.iter().map(|&t| (t, del.tets[t as usize], vor.class[t as usize] == VertexClass::Inside)));
+                    }
+                    cycle.clear();
+                    if let Some(key) = dual_face(&incident, vor, points, (a, *b), cos_min, &mut around, &mut cycle) {
+                        keys.push((key, flat.len() as u32, cycle.len() as u32));
+                        flat.extend_from_slice(&cycle);
+                    }
                 }
-            }
-            mask
-        })
+                ((incident, around, cycle), (keys, flat))
+            },
+        )
+        .map(|(_, found)| found)
         .collect();
-    let selected: Vec<(u32, u8)> = masks
+    let mut order: Vec<(u64, usize, u32, u32)> = parts
         .iter()
         .enumerate()
-        .filter(|(_, &m)| m != 0)
-        .flat_map(|(t, &m)| (0..6u8).filter(move |e| m & (1 << e) != 0).map(move |e| (t as u32, e)))
+        .flat_map(|(p, (keys, _))| keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
-    selected
-        .par_iter()
-        .map(|&(t, e)| {
-            let (i, j) = TET_EDGES[e as usize];
-            let tet = del.tets[t as usize];
-            let mut cycle = Vec::new();
-            walk_edge(del, t as usize, tet[i], tet[j], |_| false, |v| cycle.push(v));
-            cycle
-        })
-        .collect()
+    order.par_sort_unstable_by_key(|o| o.0);
+    let rows: Vec<&[u32]> = order.iter().map(|&(_, p, start, len)| &parts[p].1[start as usize..(start + len) as usize]).collect();
+    Adjacency::from_rows(&rows)
 }
 
-/// The medial surface mesh of the selected faces: Voronoi vertices renumbered in first-use order,
-/// each face fan-triangulated from its first vertex. Parallel: the first use of a vertex is the
-/// smallest position in the concatenated cycles (an atomic minimum, independent of scheduling).
-/// Also returns the tetrahedron (Voronoi vertex) of each mesh vertex.
-pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &[Vec<u32>]) -> (MedialMesh, Vec<u32>) {
-    let flat: Vec<u32> = cycles.concat();
-    let first: Vec<AtomicU32> = (0..del.tets.len()).map(|_| AtomicU32::new(u32::MAX)).collect();
-    flat.par_iter().enumerate().with_min_len(4096).for_each(|(pos, &t)| {
-        first[t as usize].fetch_min(pos as u32, Ordering::Relaxed);
-    });
-    let first: Vec<u32> = first.into_iter().map(AtomicU32::into_inner).collect();
-    let used: Vec<u32> = flat.iter().enumerate().filter(|&(pos, &t)| first[t as usize] == pos as u32).map(|(_, &t)| t).collect();
+/// The welded medial surface with what later stages need to know about it.
+#[derive(Debug, Clone, Default)]
+pub struct Subcomplex {
+    /// The mesh of Voronoi vertices and fan-triangulated Voronoi faces.
+    pub mesh: MedialMesh,
+    /// The tetrahedron (Voronoi vertex) of each mesh vertex.
+    pub tets: Vec<u32>,
+    /// The number of faces of each edge of `mesh.edges` ([`edges_and_face_counts`]).
+    pub face_counts: Vec<u32>,
+}
+
+/// The medial surface mesh of the selected faces (`cycles`, see [`select_faces`]): Voronoi
+/// vertices renumbered in first-use order, each face fan-triangulated from its first vertex.
+pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subcomplex {
     let mut index = vec![u32::MAX; del.tets.len()];
-    for (id, &t) in used.iter().enumerate() {
-        index[t as usize] = id as u32;
+    let mut used = Vec::new();
+    for f in 0..cycles.len() {
+        for &t in cycles.neighbours(f) {
+            if index[t as usize] == u32::MAX {
+                index[t as usize] = used.len() as u32;
+                used.push(t);
+            }
+        }
     }
     let centres = used.par_iter().map(|&t| vor.centres[t as usize]).collect();
     let radii = used.par_iter().map(|&t| vor.radii[t as usize]).collect();
@@ -162,13 +185,14 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &[Vec<u32>]) -> (Med
             tv
         })
         .collect();
-    let faces: Vec<[u32; 3]> = cycles
-        .par_iter()
-        .flat_map_iter(|cycle| {
-            let ids: Vec<u32> = cycle.iter().map(|&t| index[t as usize]).collect();
-            (1..ids.len().saturating_sub(1)).map(move |k| [ids[0], ids[k], ids[k + 1]])
+    let faces: Vec<[u32; 3]> = (0..cycles.len())
+        .into_par_iter()
+        .flat_map_iter(|f| {
+            let ids = cycles.neighbours(f);
+            let id = |k: usize| index[ids[k] as usize];
+            (1..ids.len().saturating_sub(1)).map(move |k| [id(0), id(k), id(k + 1)])
         })
         .collect();
-    let edges = edges_with_isolated(&faces, &[]);
-    (MedialMesh { centres, radii, edges, faces, touching }, used)
+    let (edges, face_counts) = edges_and_face_counts(&faces, &[]);
+    Subcomplex { mesh: MedialMesh { centres, radii, edges, faces, touching }, tets: used, face_counts }
 }

@@ -12,42 +12,19 @@ use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
 use crate::graph::Adjacency;
-use crate::types::{edges_with_isolated, MedialMesh};
+use crate::types::MedialMesh;
 use crate::voronoi::{VertexClass, Voronoi};
-
-/// Per point, the cells (tetrahedra or triangles) incident to it (compressed rows, cells
-/// ascending); indices `>= n_points` are ignored.
-pub(crate) fn vertex_tets<const K: usize>(n_points: usize, tets: &[[u32; K]]) -> (Vec<usize>, Vec<u32>) {
-    let mut offsets = vec![0usize; n_points + 1];
-    for tet in tets {
-        for &v in tet.iter().filter(|&&v| (v as usize) < n_points) {
-            offsets[v as usize + 1] += 1;
-        }
-    }
-    for i in 0..n_points {
-        offsets[i + 1] += offsets[i];
-    }
-    let mut fill = offsets.clone();
-    let mut items = vec![0u32; offsets[n_points]];
-    for (t, tet) in tets.iter().enumerate() {
-        for &v in tet.iter().filter(|&&v| (v as usize) < n_points) {
-            items[fill[v as usize]] = t as u32;
-            fill[v as usize] += 1;
-        }
-    }
-    (offsets, items)
-}
 
 /// Per sample, the tetrahedron whose circumcentre is its inner pole: the farthest Voronoi vertex
 /// of its cell classified inside ([`VertexClass::Inside`] already requires the centre to be
 /// behind the outward normals of its samples, so the power crust's side test is implied);
 /// `None` when the cell has no inside vertex. Ties go to the lower tetrahedron index.
 pub fn inner_poles(n_points: usize, del: &Delaunay, vor: &Voronoi) -> Vec<Option<u32>> {
-    let (offsets, items) = vertex_tets(n_points, &del.tets);
     (0..n_points)
         .into_par_iter()
         .map(|s| {
-            items[offsets[s]..offsets[s + 1]]
+            del.incident
+                .neighbours(s)
                 .iter()
                 .filter(|&&t| vor.class[t as usize] == VertexClass::Inside)
                 .map(|&t| (vor.radii[t as usize], t))
@@ -57,15 +34,15 @@ pub fn inner_poles(n_points: usize, del: &Delaunay, vor: &Voronoi) -> Vec<Option
         .collect()
 }
 
-/// The raw pole mesh: vertex i is the inner pole of sample i, faces are the surface triangles,
-/// touching samples are the pole tetrahedron's four samples. Samples without a pole get the mean
+/// The raw pole mesh: vertex i is the inner pole of sample i, faces and edges are those of the
+/// `surface` (its triangles and their sorted unique edges, `types::edges_with_isolated`), touching samples are the pole tetrahedron's four samples. Samples without a pole get the mean
 /// of their neighbours' pole centres (repeatedly, outward from the samples that have one) with
 /// radius `radius_at(centre, touching)` (the distance to the nearest sample) and the union of their touching
 /// samples; returns the mesh and the number of such filled samples, or `None` when no sample
 /// has a pole. A surface component without any pole gets zero balls at its samples.
 pub fn pole_mesh(
     points: &[DVec3],
-    triangles: &[[u32; 3]],
+    (triangles, edges): (&[[u32; 3]], &[[u32; 2]]),
     neighbours: &Adjacency,
     del: &Delaunay,
     vor: &Voronoi,
@@ -121,7 +98,5 @@ pub fn pole_mesh(
         }
         missing.retain(|&s| !known[s]);
     }
-    let faces = triangles.to_vec();
-    let edges = edges_with_isolated(&faces, &[]);
-    Some((MedialMesh { centres, radii, edges, faces, touching }, filled))
+    Some((MedialMesh { centres, radii, edges: edges.to_vec(), faces: triangles.to_vec(), touching }, filled))
 }

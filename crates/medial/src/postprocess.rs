@@ -9,7 +9,6 @@
 //! closed manifold mesh such as the pole mesh this is exactly the paper's smoothing.
 
 use glam::DVec3;
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
 use crate::graph::{bucket_sort, umbrella_smooth, Adjacency};
@@ -19,30 +18,10 @@ use crate::types::{edges_with_isolated, MedialMesh};
 /// a vertex that is still smoothed along its feature curve.
 const MAX_TURN_COS: f64 = -0.5;
 
-/// Number of faces of each edge of `mesh.edges` (0 for isolated edges): the face edges,
-/// bucketed by their smaller end with repetition, are counted by binary search in the bucket.
-fn edge_face_counts(mesh: &MedialMesh) -> Vec<u32> {
-    let pairs: Vec<(u32, u32)> = mesh
-        .faces
-        .par_iter()
-        .flat_map_iter(|f| [[f[0], f[1]], [f[1], f[2]], [f[2], f[0]]].map(|[a, b]| (a.min(b), a.max(b))))
-        .collect();
+/// Smoothing neighbours: all edge neighbours, except along feature curves (see module docs);
+/// `counts[k]`: the number of faces of edge `k`.
+fn smoothing_neighbours(mesh: &MedialMesh, counts: &[u32]) -> Adjacency {
     let n = mesh.len();
-    let (offsets, ends) = bucket_sort(n, &pairs);
-    mesh.edges
-        .par_iter()
-        .map(|&[a, b]| {
-            let row = ends.get(offsets.get(a as usize).copied().unwrap_or(0)..offsets.get(a as usize + 1).copied().unwrap_or(0));
-            let row = row.unwrap_or(&[]);
-            (row.partition_point(|&x| x <= b) - row.partition_point(|&x| x < b)) as u32
-        })
-        .collect()
-}
-
-/// Smoothing neighbours: all edge neighbours, except along feature curves (see module docs).
-fn smoothing_neighbours(mesh: &MedialMesh) -> Adjacency {
-    let n = mesh.len();
-    let counts = edge_face_counts(mesh);
     let all = Adjacency::from_sorted_edges(n, &mesh.edges);
     let feature = Adjacency::from_sorted_edges_where(n, &mesh.edges, |k| counts[k] != 2);
     let c = &mesh.centres;
@@ -64,32 +43,16 @@ fn smoothing_neighbours(mesh: &MedialMesh) -> Adjacency {
 /// greedily and without chaining: in index order, each vertex not yet merged seeds a cluster and
 /// takes every unmerged vertex within `distance` of it, so a cluster spans at most twice the
 /// distance (transitive merging would collapse whole densely sampled curves). Clusters are
-/// numbered by their seed, ascending. The neighbourhoods come from a k-d tree (kiddo), queried in
-/// parallel into one flat list; only the greedy pass is sequential. Returns (cluster of vertex,
+/// numbered by their seed, ascending. The neighbourhoods come from a parallel cell sort
+/// ([`crate::near`]); only the greedy pass is sequential. Returns (cluster of vertex,
 /// count).
 fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
     let n = centres.len();
     if distance <= 0.0 || n < 2 {
         return ((0..n as u32).collect(), n);
     }
-    let coords: Vec<[f64; 3]> = centres.iter().map(|p| p.to_array()).collect();
-    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
     // Per vertex, its neighbours with a larger index (the only ones the greedy pass can take).
-    let near: Vec<Vec<u32>> = coords
-        .par_iter()
-        .enumerate()
-        .with_min_len(256)
-        .map(|(i, q)| {
-            let mut near: Vec<u32> = tree
-                .within_unsorted::<SquaredEuclidean>(q, distance * distance)
-                .iter()
-                .map(|nn| nn.item as u32)
-                .filter(|&j| j as usize > i)
-                .collect();
-            near.sort_unstable();
-            near
-        })
-        .collect();
+    let near = crate::near::pairs_within(centres, distance);
     let mut cluster = vec![u32::MAX; n];
     let mut count = 0u32;
     for i in 0..n {
@@ -97,7 +60,7 @@ fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
             continue;
         }
         cluster[i] = count;
-        for &j in &near[i] {
+        for &j in near.neighbours(i) {
             if cluster[j as usize] == u32::MAX {
                 cluster[j as usize] = count;
             }
@@ -109,11 +72,12 @@ fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
 
 /// Per cluster, the sorted union of the touching samples of its vertices.
 fn merge_touching(touching: &[Vec<u32>], cluster: &[u32], count: usize) -> Vec<Vec<u32>> {
-    let (offsets, members) = crate::poles::vertex_tets(count, &cluster.iter().map(|&c| [c]).collect::<Vec<_>>());
+    let members = Adjacency::from_cells(count, &cluster.iter().map(|&c| [c]).collect::<Vec<_>>());
     (0..count)
         .into_par_iter()
         .map(|c| {
-            let mut t: Vec<u32> = members[offsets[c]..offsets[c + 1]]
+            let mut t: Vec<u32> = members
+                .neighbours(c)
                 .iter()
                 .flat_map(|&i| touching[i as usize].iter().copied())
                 .collect();
@@ -152,7 +116,8 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
     mapped.into_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
 }
 
-/// Smooths `mesh` for `iterations` (paper: 5), merges vertices closer than `merge_distance`
+/// Smooths `mesh` (`face_counts[k]`: the faces of edge `k`, see
+/// [`crate::types::edges_and_face_counts`]) for `iterations` (paper: 5), merges vertices closer than `merge_distance`
 /// (paper: 25 % of the input's mean edge length) into their centroid, drops degenerate and
 /// duplicate faces (collapsed faces leave their edge as an isolated edge), and sets each radius
 /// to `radius_at(centre, touching)` ([`crate::medial_axis`]: the distance to the nearest sample, the
@@ -160,12 +125,13 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
 /// per-element maps and sorts of unique keys; the merge's greedy pass runs in index order.
 pub fn postprocess(
     mesh: &MedialMesh,
+    face_counts: &[u32],
     iterations: usize,
     merge_distance: f64,
     radius_at: &(dyn Fn(DVec3, &[u32]) -> f64 + Sync),
 ) -> MedialMesh {
     let mut smoothed = mesh.centres.clone();
-    umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh), iterations, &[1.0]);
+    umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
     let (cluster, count) = merge_clusters(&smoothed, merge_distance);
     let mut sum = vec![DVec3::ZERO; count];
     let mut size = vec![0usize; count];
@@ -177,14 +143,20 @@ pub fn postprocess(
     let touching = merge_touching(&mesh.touching, &cluster, count);
     let radii: Vec<f64> = centres.par_iter().zip(&touching).with_min_len(256).map(|(&c, t)| radius_at(c, t)).collect();
     let faces = remap_faces(&mesh.faces, &cluster);
+    // The remapped edges already contain every edge of the remapped faces (`mesh.edges` holds
+    // all face edges), so they alone give the new edge list.
     let old_edges: Vec<[u32; 2]> = mesh.edges.par_iter().map(|e| e.map(|v| cluster[v as usize])).collect();
-    let edges = edges_with_isolated(&faces, &old_edges);
+    let edges = edges_with_isolated(&[], &old_edges);
     MedialMesh { centres, radii, edges, faces, touching }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn face_counts(m: &MedialMesh) -> Vec<u32> {
+        crate::types::edges_and_face_counts(&m.faces, &[]).1
+    }
 
     /// A flat n x n grid of vertices with spacing h, triangulated.
     fn grid(n: usize, h: f64) -> MedialMesh {
@@ -206,7 +178,7 @@ mod tests {
     #[test]
     fn smoothing_keeps_plane_and_rim() {
         let m = grid(6, 1.0);
-        let out = postprocess(&m, 5, 0.0, &|c: DVec3, _: &[u32]| c.z.abs() + 1.0);
+        let out = postprocess(&m, &face_counts(&m), 5, 0.0, &|c: DVec3, _: &[u32]| c.z.abs() + 1.0);
         assert_eq!(out.len(), 36);
         // All stay in the plane, corners stay, rim vertices slide along their straight rim only
         // (the umbrella over all neighbours would pull them about 0.5 inwards).
@@ -221,7 +193,7 @@ mod tests {
         let mut m = grid(3, 1.0);
         // Move vertex 4 (centre) next to vertex 0: faces using both collapse.
         m.centres[4] = DVec3::new(0.05, 0.05, 0.0);
-        let out = postprocess(&m, 0, 0.2, &|_, _| 1.0);
+        let out = postprocess(&m, &face_counts(&m), 0, 0.2, &|_, _| 1.0);
         assert_eq!(out.len(), 8);
         assert!(out.faces.len() < m.faces.len());
         assert!(out.faces.iter().all(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2]));

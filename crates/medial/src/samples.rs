@@ -46,9 +46,9 @@ pub fn smooth_samples(positions: &[DVec3], neighbours: &Adjacency, iterations: u
 pub fn area_weighted_normals(mesh: &TriMesh) -> Vec<DVec3> {
     let n = mesh.positions.len();
     let face_normals: Vec<DVec3> = (0..mesh.triangles.len()).into_par_iter().map(|t| mesh.face_normal_scaled(t)).collect();
-    let (offsets, items) = crate::poles::vertex_tets(n, &mesh.triangles);
+    let triangles = Adjacency::from_cells(n, &mesh.triangles);
     (0..n)
         .into_par_iter()
-        .map(|v| items[offsets[v]..offsets[v + 1]].iter().fold(DVec3::ZERO, |s, &t| s + face_normals[t as usize]).normalize_or_zero())
+        .map(|v| triangles.neighbours(v).iter().fold(DVec3::ZERO, |s, &t| s + face_normals[t as usize]).normalize_or_zero())
         .collect()
 }

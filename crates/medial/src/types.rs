@@ -34,24 +34,102 @@ impl MedialMesh {
 /// The sorted unique edges of `faces` together with the `extra` edges (isolated segments),
 /// each as `[a, b]` with `a < b`; self-loops are dropped.
 pub fn edges_with_isolated(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> Vec<[u32; 2]> {
-    let pairs: Vec<(u32, u32)> = faces
-        .par_iter()
-        .flat_map_iter(|f| [[f[0], f[1]], [f[1], f[2]], [f[2], f[0]]])
-        .chain(extra.par_iter().copied())
-        .filter(|e| e[0] != e[1])
-        .map(|[a, b]| (a.min(b), a.max(b)))
-        .collect();
-    let n = pairs.iter().map(|&(a, _)| a as usize + 1).max().unwrap_or(0);
-    // Bucketed by the smaller end, sorted by the larger inside each bucket.
+    edges_and_face_counts(faces, extra).0
+}
+
+/// [`edges_with_isolated`] and, per edge, the number of faces that use it (0 for an `extra`
+/// edge no face has; 1 on rims, 3 or more on junction seams). The edge slots are keyed by
+/// their smaller end and bucket-sorted ([`crate::graph::bucket_sort`]) by the larger end and a
+/// face flag; equal runs give the edge and its face count.
+pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u32; 2]>, Vec<u32>) {
+    // (smaller end, larger end << 1 | from a face); self-loops go to a dropped bucket.
+    let slot = |[a, b]: [u32; 2], face: bool| {
+        if a == b {
+            (u32::MAX, 0)
+        } else {
+            (a.min(b), (u64::from(a.max(b)) << 1) | u64::from(face))
+        }
+    };
+    let mut pairs = vec![(0u32, 0u64); 3 * faces.len() + extra.len()];
+    let (face_slots, extra_slots) = pairs.split_at_mut(3 * faces.len());
+    face_slots.par_chunks_mut(3).zip(faces.par_iter()).with_min_len(1024).for_each(|(out, f)| {
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = slot([f[k], f[(k + 1) % 3]], true);
+        }
+    });
+    extra_slots.par_iter_mut().zip(extra.par_iter()).for_each(|(o, &e)| *o = slot(e, false));
+    let n = pairs.iter().filter(|p| p.0 != u32::MAX).map(|&(a, _)| a as usize + 1).max().unwrap_or(0);
     let (offsets, ends) = crate::graph::bucket_sort(n, &pairs);
-    let mut edges = Vec::with_capacity(ends.len() / 2);
+    let row = |a: usize| &ends[offsets[a]..offsets[a + 1]];
+    let first = |row: &[u64], k: usize| k == 0 || row[k - 1] >> 1 != row[k] >> 1;
+    let mut starts: Vec<usize> = (0..n).into_par_iter().map(|a| (0..row(a).len()).filter(|&k| first(row(a), k)).count()).collect();
+    let total = starts.iter().sum();
+    starts.insert(0, 0);
     for a in 0..n {
-        let row = &ends[offsets[a]..offsets[a + 1]];
-        for (k, &b) in row.iter().enumerate() {
-            if k == 0 || row[k - 1] != b {
-                edges.push([a as u32, b]);
+        starts[a + 1] += starts[a];
+    }
+    let mut edges = vec![[0u32; 2]; total];
+    let mut counts = vec![0u32; total];
+    let rows = crate::graph::split_rows_mut(&mut edges, &starts).into_par_iter().zip(crate::graph::split_rows_mut(&mut counts, &starts));
+    rows.enumerate().with_min_len(1024).for_each(|(a, (e, c))| {
+        let row = row(a);
+        let mut out = 0;
+        for (k, &key) in row.iter().enumerate() {
+            if first(row, k) {
+                e[out] = [a as u32, (key >> 1) as u32];
+                out += 1;
             }
+            c[out - 1] += (key & 1) as u32;
+        }
+    });
+    (edges, counts)
+}
+
+/// Adds the isolated edges `extra` to the sorted unique `edges` with their face `counts` (see
+/// [`edges_and_face_counts`]): new edges get count 0, edges already present keep theirs. The
+/// result equals `edges_and_face_counts` over the faces and all isolated edges, without
+/// sorting the existing edges again.
+pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
+    let mut extra: Vec<[u32; 2]> = extra.iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
+    extra.sort_unstable();
+    extra.dedup();
+    let (old_edges, old_counts) = (std::mem::take(edges), std::mem::take(counts));
+    let (mut i, mut j) = (0, 0);
+    while i < old_edges.len() || j < extra.len() {
+        if j == extra.len() || (i < old_edges.len() && old_edges[i] <= extra[j]) {
+            if j < extra.len() && old_edges[i] == extra[j] {
+                j += 1;
+            }
+            edges.push(old_edges[i]);
+            counts.push(old_counts[i]);
+            i += 1;
+        } else {
+            edges.push(extra[j]);
+            counts.push(0);
+            j += 1;
         }
     }
-    edges
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn face_counts_and_added_isolated_edges() {
+        // Three triangles on the seam 0-1, one more on 1-2; 0-0 is a self-loop.
+        let faces = [[0, 1, 2], [1, 0, 3], [0, 1, 4], [2, 1, 5]];
+        let (mut edges, mut counts) = edges_and_face_counts(&faces, &[[0, 0], [4, 6]]);
+        let count_of = |edges: &[[u32; 2]], counts: &[u32], e: [u32; 2]| edges.iter().position(|&x| x == e).map(|k| counts[k]);
+        assert_eq!(count_of(&edges, &counts, [0, 1]), Some(3));
+        assert_eq!(count_of(&edges, &counts, [1, 2]), Some(2));
+        assert_eq!(count_of(&edges, &counts, [4, 6]), Some(0));
+        assert!(edges.windows(2).all(|w| w[0] < w[1]) && !edges.contains(&[0, 0]));
+        add_isolated_edges(&mut edges, &mut counts, &[[7, 3], [1, 0], [6, 4]]);
+        let mut all = faces.iter().flat_map(|f| [[f[0], f[1]], [f[1], f[2]], [f[2], f[0]]]).collect::<Vec<_>>();
+        all.extend([[4, 6], [7, 3]]);
+        assert_eq!(edges, edges_with_isolated(&[], &all));
+        assert_eq!(count_of(&edges, &counts, [3, 7]), Some(0));
+        assert_eq!(count_of(&edges, &counts, [0, 1]), Some(3));
+    }
 }

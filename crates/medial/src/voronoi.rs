@@ -81,43 +81,33 @@ pub fn voronoi_vertices(
     };
     let margin = 1e-9 * (hi - lo).length();
     let (lo, hi) = (lo - DVec3::splat(margin), hi + DVec3::splat(margin));
-    let per_tet: Vec<(DVec3, f64, VertexClass)> = del
+    let (centres, (radii, class)): (Vec<DVec3>, (Vec<f64>, Vec<VertexClass>)) = del
         .tets
         .par_iter()
         .with_min_len(1024)
         .map(|tet| {
             let p = tet.map(|i| points[i as usize]);
             let Some((c, rel)) = circumcentre(p) else {
-                return (p[0], 0.0, VertexClass::Degenerate);
+                return (p[0], (0.0, VertexClass::Degenerate));
             };
             let r = c.distance(p[0]);
             let behind = tet.iter().filter(|&&i| (c - points[i as usize]).dot(normals[i as usize]) < 0.0).count();
             let in_box = c.cmpge(lo).all() && c.cmple(hi).all();
             let inside = in_box && (behind == 4 || (behind > 0 && surface.contains(c)));
             if !inside {
-                return (c, r, VertexClass::Outside);
+                return (c, (r, VertexClass::Outside));
             }
             if rel < SLIVER {
                 let nearest = nearest.distance(c, tet);
                 let spread = p.iter().map(|q| (c.distance(*q) - r).abs()).fold(0.0, f64::max);
                 if nearest < r * (1.0 - EMPTY_TOL) || spread > r * EMPTY_TOL {
-                    return (c, r, VertexClass::Degenerate);
+                    return (c, (r, VertexClass::Degenerate));
                 }
             }
-            (c, r, VertexClass::Inside)
+            (c, (r, VertexClass::Inside))
         })
-        .collect();
-    let mut v = Voronoi {
-        centres: Vec::with_capacity(per_tet.len()),
-        radii: Vec::with_capacity(per_tet.len()),
-        class: Vec::with_capacity(per_tet.len()),
-    };
-    for (c, r, k) in per_tet {
-        v.centres.push(c);
-        v.radii.push(r);
-        v.class.push(k);
-    }
-    v
+        .unzip();
+    Voronoi { centres, radii, class }
 }
 
 #[cfg(test)]
