@@ -1,37 +1,47 @@
 //! The automatic cage (issue 4; the paper models it by hand, section 3.3): prune the medial
-//! surface ([`crate::prune`]), cut it into sheets ([`crate::sheets`]), take their rims and
-//! junction chains ([`crate::curves`]), fair and resample every curve once (a junction chain's
-//! points are shared by all its sheets), quad-mesh each sheet in its mean plane
-//! ([`crate::quads`]), lift the interior vertices back onto the sheet, add tube strips for what
-//! is left ([`crate::tubes`]) and map the radii (section 3.4.2).
+//! surface ([`crate::prune`]), cut it into sheets and drop noise flaps and sheets of a few balls
+//! ([`crate::sheets`]), then build the sheets' quads two ways, by sheet-wise meshing with rims
+//! and junction chains as hard features ([`crate::sheet_cage`]) and by Q-MAT simplification of
+//! the whole non-manifold sheet mesh ([`crate::qmat_cage`]); add tube strips for the curve-like
+//! rest ([`crate::tubes`]) and map the radii (section 3.4.2, [`crate::radii`]).
+//!
+//! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
+//! the face budget, the one whose swept balls are closer to the surface (two-sided
+//! [`cage_hausdorff`]); the sheet path wins ties and is taken when there is no surface to measure
+//! against; when neither fits the budget, the cage with fewer faces. Both map their radii from
+//! the pruned medial vertices (median of the nearest, [`crate::radii`]): on the top3d cantilever
+//! that reproduces the proposal better than keeping the Q-MAT optimal radii (swept-ball
+//! Hausdorff 2.22 / 5.38 % of the diagonal against 2.36 / 5.59 %, balls to proposal / proposal
+//! to balls). Measured (`cargo run --release -p medialcad-cage --example cage_report`,
+//! `reports/cage_acceptance.csv`): the Q-MAT path is taken on the top3d cantilever (the sheet
+//! path exceeds the budget there), the sheet path on the analytic plate and Y and on most SimJEB
+//! designs, where the Q-MAT collapse stops above the budget (noise topology at the junctions).
 
-use std::collections::BTreeMap;
-
-use glam::{DVec2, DVec3};
+use glam::DVec3;
 use medialcad_medial::MedialMesh;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::progress::Progress;
 use medialcad_mesh::{PolyMesh, TriMesh};
 
-use crate::curves::{extract_curves, Curves, Piece, PieceKind};
-use crate::polyline::{corners, fair, length, resample_keeping};
+use crate::curves::extract_curves;
+use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
-use crate::quads::mesh_domain;
+use crate::qmat::QmatOptions;
+use crate::qmat_cage::qmat_quads;
 use crate::radii::{map_radii, RadiusOptions};
-use crate::settle::LocalPlanes;
+use crate::sheet_cage::sheet_quads;
+use crate::sheets::segment_sheets;
 use crate::tubes::{least_variance_direction, skeleton, strips};
-use crate::sheets::{mean_normal, segment_sheets, Segmentation, Sheet};
 use crate::{Cage, CageError};
 
-/// How large the cage's quads are.
+/// How large the cage is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CageSize {
-    /// About `CageOptions::auto_face_fraction` times the surface's triangle count in faces, but
-    /// quads no smaller than the mean medial radius.
+    /// At most `CageOptions::auto_face_fraction` times the surface's triangle count in faces.
     Auto,
     /// Target quad edge length (mm).
     EdgeLength(f64),
-    /// At most this many faces (the edge length is enlarged until the cage fits).
+    /// At most this many faces.
     Faces(usize),
 }
 
@@ -56,6 +66,13 @@ pub struct CageOptions {
     /// Rim and junction points where the curve turns by more than this (degrees, over arms of
     /// two radii) stay cage vertices (plate corners are not cut off).
     pub corner_angle_deg: f64,
+    /// The Q-MAT edge collapse (see [`crate::qmat`]).
+    pub qmat: QmatOptions,
+    /// Q-MAT path: two triangles folding by more than this (degrees) are not paired into a quad.
+    pub quad_max_fold_deg: f64,
+    /// Q-MAT path: two triangles are not paired when a corner of their quad is further off 90
+    /// degrees.
+    pub quad_max_deviation_deg: f64,
     /// Scale of the stricter scale-axis pruning applied to tube balls only: a tube's axis (constant
     /// radius) survives any scale, the stubs of its corner branches do not.
     pub tube_prune_scale: f64,
@@ -65,8 +82,11 @@ pub struct CageOptions {
     pub tube_min_spur: f64,
     /// Half width of a tube strip in radii (the paper's strips are narrow).
     pub tube_half_width: f64,
-    /// Face budget of [`CageSize::Auto`] as a fraction of the surface's triangle count.
+    /// Face budget of [`CageSize::Auto`] as a fraction of the surface's triangle count (issue 4:
+    /// at most 2 %).
     pub auto_face_fraction: f64,
+    /// Sheet path at [`CageSize::Auto`]: quads sized for this fraction of the surface's triangles.
+    pub sheet_face_fraction: f64,
 }
 
 impl Default for CageOptions {
@@ -82,24 +102,24 @@ impl Default for CageOptions {
             min_hole_area: 1.0,
             curve_smoothing_iterations: 10,
             corner_angle_deg: 50.0,
+            qmat: QmatOptions::default(),
+            quad_max_fold_deg: 40.0,
+            quad_max_deviation_deg: 60.0,
             tube_prune_scale: 3.0,
             tube_cover: 0.75,
             tube_min_spur: 2.0,
             tube_half_width: 0.25,
-            auto_face_fraction: 0.015,
+            auto_face_fraction: 0.02,
+            sheet_face_fraction: 0.015,
         }
     }
 }
 
-/// Faces of a quad mesh per unit area, times the squared edge length: a triangle of side `2 L`
-/// becomes three quads, two paired triangles four, and refinement near the rims adds some
-/// (measured on the analytic plate: about 2).
-const FACES_PER_AREA: f64 = 2.0;
-
-/// Builds the cage of `medial`, the medial surface of `surface` (which sets the automatic
-/// size): all-quad sheets whose rims follow the medial rims and whose junction chains are shared
-/// edges, one radius group per sheet (`sheet0`, largest first), then tube strips (`tube0`, ...)
-/// for the curve-like rest; radii mapped from the pruned medial mesh as in section 3.4.2.
+/// Builds the cage of `medial`, the medial surface of `surface` (which sets the automatic size
+/// and chooses between the two paths, see the module docs): all-quad sheets whose rims follow
+/// the medial rims and whose junction curves are shared edges, one radius group per sheet
+/// (`sheet0`, largest first), then tube strips (`tube0`, ...) for the curve-like rest; radii
+/// mapped from the pruned medial mesh as in section 3.4.2.
 pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) -> Result<Cage, CageError> {
     if medial.is_empty() {
         return Err(CageError::EmptyMedial);
@@ -109,52 +129,84 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     let segmentation = segment_sheets(&pruned, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
     let curves = extract_curves(&pruned, &segmentation, options.junction_reach);
     progress.end();
-    let area: f64 = segmentation.sheets.iter().map(|s| s.area).sum();
-    let mean_radius = if area > 0.0 {
-        segmentation.sheets.iter().map(|s| s.area * s.mean_radius).sum::<f64>() / area
-    } else {
-        pruned.radii.iter().sum::<f64>() / pruned.len().max(1) as f64
+    let (sheet_path, edge) = sheet_quads(&pruned, &segmentation, &curves, surface.triangles.len(), options, progress)?;
+    let budget = match options.size {
+        CageSize::Auto => Some(((options.auto_face_fraction * surface.triangles.len() as f64).floor() as usize).max(1)),
+        CageSize::EdgeLength(_) => None,
+        CageSize::Faces(n) => Some(n),
     };
-    // Without sheets only tubes remain: their segments default to two radii.
-    let area = if area > 0.0 { area } else { FACES_PER_AREA * (2.0 * mean_radius).powi(2) };
-    let from_budget = |faces: f64| (FACES_PER_AREA * area / faces.max(1.0)).sqrt();
-    let (mut edge, budget) = match options.size {
-        CageSize::Auto => (from_budget(options.auto_face_fraction * surface.triangles.len() as f64).max(mean_radius), None),
-        CageSize::EdgeLength(l) if l > 0.0 && l.is_finite() => (l, None),
-        CageSize::Faces(n) if n > 0 => (from_budget(n as f64), Some(n)),
-        other => return Err(CageError::InvalidOption(format!("cage size {other:?}"))),
-    };
-    progress.begin("quad meshing", Some(segmentation.sheets.len() as u64));
-    let mut built = assemble(&pruned, &segmentation, &curves, edge, options, progress);
-    for _ in 0..4 {
-        match budget {
-            Some(n) if built.mesh.faces.len() > n => {
-                edge *= 1.05 * (built.mesh.faces.len() as f64 / n as f64).sqrt();
-                built = assemble(&pruned, &segmentation, &curves, edge, options, progress);
-            }
-            _ => break,
+    let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !sheet_path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
+    let mut candidates = vec![with_tubes(&pruned, &kept, sheet_path.mesh, sheet_path.groups, edge, options)];
+    let all: Vec<[u32; 3]> = segmentation.sheets.iter().flat_map(|s| s.triangles.iter().copied()).collect();
+    if !all.is_empty() {
+        progress.begin("simplify (Q-MAT)", None);
+        let (tubes, tube_groups) = with_tubes(&pruned, &all, PolyMesh::default(), Vec::new(), edge, options);
+        let sheets = MedialMesh { faces: all.clone(), ..pruned.clone() };
+        let sheet_budget = budget.unwrap_or(candidates[0].0.faces.len()).saturating_sub(tubes.faces.len()).max(1);
+        let cage = qmat_quads(&sheets, surface, sheet_budget, options);
+        let (mut mesh, mut groups) = (cage.mesh, cage.vertex_group);
+        append(&mut mesh, &mut groups, tubes, tube_groups);
+        candidates.push((mesh, groups));
+        progress.end();
+    }
+    let mut cages = Vec::new();
+    for (mesh, groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
+        cages.push(map_radii(mesh, groups, &pruned, &options.radius)?);
+    }
+    if cages.is_empty() {
+        return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
+    }
+    choose(cages, surface, budget, progress)
+}
+
+/// The cage of the module docs' criterion among `cages` (the sheet path's first).
+fn choose(mut cages: Vec<Cage>, surface: &TriMesh, budget: Option<usize>, progress: &dyn Progress) -> Result<Cage, CageError> {
+    let fits = |c: &Cage| budget.is_none_or(|n| c.mesh.faces.len() <= n);
+    if !cages.iter().any(fits) {
+        let smallest = (0..cages.len()).min_by_key(|&i| (cages[i].mesh.faces.len(), i)).unwrap_or(0);
+        return Ok(cages.swap_remove(smallest));
+    }
+    cages.retain(fits);
+    if cages.len() == 1 || surface.triangles.is_empty() {
+        return Ok(cages.swap_remove(0));
+    }
+    progress.begin("choose the cage", None);
+    let mut best = (f64::INFINITY, 0);
+    for (i, cage) in cages.iter().enumerate() {
+        let d = cage_hausdorff(cage, surface, &HausdorffOptions::default())?.max;
+        if d < best.0 {
+            best = (d, i);
         }
     }
     progress.end();
-    let Assembled { mut mesh, mut groups, failed } = built;
-    add_tubes(&pruned, &segmentation, &failed, edge, options, &mut mesh, &mut groups);
-    if mesh.faces.is_empty() {
-        return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
-    }
-    map_radii(mesh, groups, &pruned, &options.radius)
+    Ok(cages.swap_remove(best.1))
+}
+
+/// `mesh` with the tube strips of the balls outside `sheet_triangles` appended.
+fn with_tubes(pruned: &MedialMesh, sheet_triangles: &[[u32; 3]], mut mesh: PolyMesh, mut groups: Vec<u32>, edge: f64, options: &CageOptions) -> (PolyMesh, Vec<u32>) {
+    let mut tubes = PolyMesh::default();
+    let mut tube_groups = Vec::new();
+    add_tubes(pruned, sheet_triangles, edge, options, &mut tubes, &mut tube_groups);
+    append(&mut mesh, &mut groups, tubes, tube_groups);
+    (mesh, groups)
+}
+
+/// Appends `other` (its vertices, faces and groups renumbered after `mesh`'s) to `mesh`.
+fn append(mesh: &mut PolyMesh, groups: &mut Vec<u32>, other: PolyMesh, other_groups: Vec<u32>) {
+    let (v0, g0) = (mesh.positions.len() as u32, mesh.group_names.len() as u32);
+    mesh.positions.extend(other.positions);
+    mesh.faces.extend(other.faces.into_iter().map(|f| f.into_iter().map(|v| v + v0).collect()));
+    mesh.face_group.extend(other.face_group.into_iter().map(|g| g + g0));
+    mesh.group_names.extend(other.group_names);
+    groups.extend(other_groups.into_iter().map(|g| g + g0));
 }
 
 /// Adds the tube strips (see [`crate::tubes`]) of the pruned balls that lie outside every
-/// meshed sheet (no face of one uses them and none is within one radius; `failed` sheets count
-/// as tubes), groups `tube0`, `tube1`, ...
-fn add_tubes(medial: &MedialMesh, seg: &Segmentation, failed: &[usize], edge: f64, options: &CageOptions, mesh: &mut PolyMesh, groups: &mut Vec<u32>) {
+/// sheet (no sheet triangle uses them and none is within one radius), groups `tube0`, `tube1`, ...
+fn add_tubes(medial: &MedialMesh, sheet_triangles: &[[u32; 3]], edge: f64, options: &CageOptions, mesh: &mut PolyMesh, groups: &mut Vec<u32>) {
     let mut in_sheet = vec![false; medial.len()];
-    let mut triangles = Vec::new();
-    for (_, s) in seg.sheets.iter().enumerate().filter(|(i, _)| !failed.contains(i)) {
-        s.triangles.iter().flatten().for_each(|&v| in_sheet[v as usize] = true);
-        triangles.extend_from_slice(&s.triangles);
-    }
-    let bvh = (!triangles.is_empty()).then(|| TriangleBvh::new(&TriMesh::new(medial.centres.clone(), triangles)));
+    sheet_triangles.iter().flatten().for_each(|&v| in_sheet[v as usize] = true);
+    let bvh = (!sheet_triangles.is_empty()).then(|| TriangleBvh::new(&TriMesh::new(medial.centres.clone(), sheet_triangles.to_vec())));
     let strict = covered_vertices(medial, &PruneOptions { scale: options.tube_prune_scale, ..options.prune.clone() });
     let free: Vec<usize> = (0..medial.len())
         .filter(|&v| !in_sheet[v] && !strict[v])
@@ -185,245 +237,4 @@ fn add_tubes(medial: &MedialMesh, seg: &Segmentation, failed: &[usize], edge: f6
     }
     mesh.face_group.extend(owner.iter().map(|&b| group_of(b)));
     mesh.faces.extend(faces);
-}
-
-/// Cage vertices under construction with their radius groups.
-#[derive(Default)]
-struct Vertices {
-    positions: Vec<DVec3>,
-    groups: Vec<u32>,
-    /// Cage vertex of each curve node.
-    nodes: BTreeMap<u32, u32>,
-}
-
-impl Vertices {
-    fn add(&mut self, p: DVec3, group: u32) -> u32 {
-        self.positions.push(p);
-        self.groups.push(group);
-        (self.positions.len() - 1) as u32
-    }
-
-    /// Forgets every vertex from index `mark` on (a sheet that failed to mesh).
-    fn rollback(&mut self, mark: usize) {
-        self.positions.truncate(mark);
-        self.groups.truncate(mark);
-        self.nodes.retain(|_, id| (*id as usize) < mark);
-    }
-
-    fn node(&mut self, curves: &Curves, node: u32, group: u32) -> u32 {
-        if let Some(&id) = self.nodes.get(&node) {
-            return id;
-        }
-        let id = self.add(curves.nodes[node as usize], group);
-        self.nodes.insert(node, id);
-        id
-    }
-}
-
-/// Coarse segment count of a curve of length `len`.
-fn segments(len: f64, edge: f64, closed: bool) -> usize {
-    ((len / (2.0 * edge)).round() as usize).max(if closed { 3 } else { 1 })
-}
-
-/// A curve's fine points (twice the coarse segment count `n`; an open curve runs from node
-/// `ends[0]` to `ends[1]`) as cage vertices: Taubin-faired at half the radius, resampled.
-#[allow(clippy::too_many_arguments)]
-fn curve_vertices(curves: &Curves, points: &[DVec3], ends: Option<[u32; 2]>, n: usize, radius: f64, group: u32, options: &CageOptions, out: &mut Vertices) -> Vec<u32> {
-    let mut points = points.to_vec();
-    if let (Some([a, b]), false) = (ends, points.is_empty()) {
-        points[0] = curves.nodes[a as usize];
-        let last = points.len() - 1;
-        points[last] = curves.nodes[b as usize];
-    }
-    let closed = ends.is_none();
-    let faired = fair(&points, closed, 0.5 * radius, options.curve_smoothing_iterations);
-    let kinks = corners(&faired, closed, 2.0 * radius, options.corner_angle_deg.to_radians());
-    let fine = resample_keeping(&faired, closed, 2 * n, &kinks);
-    let last = fine.len() - 1;
-    fine.iter()
-        .enumerate()
-        .map(|(i, &p)| match (ends, i) {
-            (Some([a, _]), 0) => out.node(curves, a, group),
-            (Some([_, b]), i) if i == last => out.node(curves, b, group),
-            _ => out.add(p, group),
-        })
-        .collect()
-}
-
-/// The sheets' quads: mesh, vertex groups, and the sheets that could not be meshed.
-struct Assembled {
-    mesh: PolyMesh,
-    groups: Vec<u32>,
-    failed: Vec<usize>,
-}
-
-/// Builds every sheet's quads at quad edge length `edge`, one group per meshed sheet; a sheet
-/// whose loops cannot be triangulated in its mean plane is left to the tubes.
-fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64, options: &CageOptions, progress: &dyn Progress) -> Assembled {
-    let mut out = Vertices::default();
-    let mut chain_ids: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
-    let mut chain_segments: BTreeMap<u32, usize> = BTreeMap::new();
-    let mut faces = Vec::new();
-    let mut face_group = Vec::new();
-    let mut failed = Vec::new();
-    let mut names: Vec<String> = Vec::new();
-    for (s, sheet) in seg.sheets.iter().enumerate() {
-        let g = names.len() as u32;
-        let (mark, marked_chains) = (out.positions.len(), chain_ids.clone());
-        let loops = kept_loops(sheet, &curves.loops[s], options.min_hole_area);
-        let planes = LocalPlanes::new(&medial.centres, &sheet.triangles, mean_normal(&medial.centres, &sheet.triangles));
-        let mut fine_loops = Vec::new();
-        for lp in loops {
-            // A piece whose two ends fell onto one node (a junction shorter than the node
-            // tolerance) would revisit that node: leave it out.
-            let lp: Vec<&Piece> = lp.iter().filter(|p| p.ends.is_none_or(|[a, b]| a != b)).collect();
-            if lp.is_empty() {
-                continue;
-            }
-            let mut n: Vec<usize> = lp
-                .iter()
-                .map(|p| match p.kind {
-                    PieceKind::Chain { chain, .. } => {
-                        let c = &curves.chains[chain as usize];
-                        *chain_segments.entry(chain).or_insert_with(|| segments(length(&c.points, c.closed), edge, c.closed))
-                    }
-                    PieceKind::Rim => segments(length(&p.points, p.closed()), edge, p.closed()),
-                })
-                .collect();
-            let total: usize = n.iter().sum();
-            if total < 3 {
-                match (0..lp.len()).filter(|&i| lp[i].kind == PieceKind::Rim).max_by_key(|&i| n[i]) {
-                    Some(i) => n[i] += 3 - total,
-                    None => continue,
-                }
-            }
-            let mut ids: Vec<u32> = Vec::new();
-            for (&p, &count) in lp.iter().zip(&n) {
-                let mut piece_ids = match p.kind {
-                    PieceKind::Chain { chain, reversed } => {
-                        let c = &curves.chains[chain as usize];
-                        let mut ids = chain_ids
-                            .entry(chain)
-                            .or_insert_with(|| curve_vertices(curves, &c.points, c.ends, count, sheet.mean_radius, g, options, &mut out))
-                            .clone();
-                        if reversed {
-                            ids.reverse();
-                        }
-                        ids
-                    }
-                    PieceKind::Rim => {
-                        let ids = curve_vertices(curves, &p.points, p.ends, count, sheet.mean_radius, g, options, &mut out);
-                        let ends = if p.closed() { 0..ids.len() } else { 1..ids.len() - 1 };
-                        for &id in &ids[ends] {
-                            let q = &mut out.positions[id as usize];
-                            *q = planes.settle(*q, 2.0 * sheet.mean_radius);
-                        }
-                        ids
-                    }
-                };
-                if !p.closed() {
-                    piece_ids.pop();
-                }
-                ids.extend(piece_ids);
-            }
-            fine_loops.push(ids);
-        }
-        match mesh_sheet(medial, sheet, &fine_loops, edge, g, &mut out) {
-            Ok(quads) => {
-                face_group.extend(std::iter::repeat_n(g, quads.len()));
-                faces.extend(quads);
-                names.push(format!("sheet{g}"));
-            }
-            Err(_) => {
-                out.rollback(mark);
-                chain_ids = marked_chains;
-                failed.push(s);
-            }
-        }
-        progress.advance(1);
-    }
-    let mesh = PolyMesh {
-        positions: out.positions,
-        faces,
-        group_names: names,
-        face_group,
-    };
-    Assembled { mesh, groups: out.groups, failed }
-}
-
-/// The sheet's loops without noise holes: the loop of largest vector area always stays, other
-/// loops need `min_hole_area * pi r^2`.
-fn kept_loops<'a>(sheet: &Sheet, loops: &'a [Vec<Piece>], min_hole_area: f64) -> Vec<&'a Vec<Piece>> {
-    let vector_area = |lp: &Vec<Piece>| {
-        let pts: Vec<DVec3> = lp.iter().flat_map(|p| p.points.iter().copied()).collect();
-        (0..pts.len()).map(|i| pts[i].cross(pts[(i + 1) % pts.len()])).sum::<DVec3>().length() / 2.0
-    };
-    let areas: Vec<f64> = loops.iter().map(vector_area).collect();
-    let largest = (0..loops.len()).max_by(|&a, &b| areas[a].total_cmp(&areas[b]));
-    let limit = min_hole_area * std::f64::consts::PI * sheet.mean_radius.powi(2);
-    (0..loops.len())
-        .filter(|&i| Some(i) == largest || areas[i] >= limit)
-        .map(|i| &loops[i])
-        .collect()
-}
-
-/// Quad-meshes one sheet inside its fine loops (cage vertex ids; even positions are the coarse
-/// points) in the sheet's mean plane and lifts new vertices onto the sheet.
-fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], edge: f64, s: u32, out: &mut Vertices) -> Result<Vec<Vec<u32>>, CageError> {
-    let fail = |why: &str| CageError::SheetMeshing { sheet: s as usize, reason: why.to_string() };
-    let normal = mean_normal(&medial.centres, &sheet.triangles);
-    if normal == DVec3::ZERO {
-        return Err(fail("the sheet has no area"));
-    }
-    let verts: Vec<DVec3> = sheet.triangles.iter().flatten().map(|&v| medial.centres[v as usize]).collect();
-    let origin = verts.iter().sum::<DVec3>() / verts.len() as f64;
-    let e1 = normal.any_orthonormal_vector();
-    let e2 = normal.cross(e1);
-    let to_2d = |p: DVec3| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2));
-    let mut coarse: Vec<u32> = Vec::new();
-    let mut local: BTreeMap<u32, u32> = BTreeMap::new();
-    let mut loops = Vec::new();
-    let mut between: BTreeMap<[u32; 2], u32> = BTreeMap::new();
-    for fine in fine_loops {
-        let m = fine.len();
-        let mut lp = Vec::new();
-        for k in (0..m).step_by(2) {
-            let id = fine[k];
-            if local.contains_key(&id) {
-                return Err(fail("a boundary loop passes a vertex twice"));
-            }
-            local.insert(id, coarse.len() as u32);
-            coarse.push(id);
-            lp.push(local[&id]);
-        }
-        for k in (0..m).step_by(2) {
-            let (a, b) = (local[&fine[k]], local[&fine[(k + 2) % m]]);
-            between.insert([a.min(b), a.max(b)], fine[k + 1]);
-        }
-        loops.push(lp);
-    }
-    let points: Vec<DVec2> = coarse.iter().map(|&id| to_2d(out.positions[id as usize])).collect();
-    let positions = &out.positions;
-    let midpoint = |a: u32, b: u32| match between.get(&[a.min(b), a.max(b)]) {
-        Some(&id) => to_2d(positions[id as usize]),
-        None => 0.5 * (points[a as usize] + points[b as usize]),
-    };
-    let planar = mesh_domain(&points, &loops, 3f64.sqrt() * edge * edge, &midpoint)
-        .ok_or_else(|| fail("its boundary loops overlap in the sheet's mean plane"))?;
-    let bvh = TriangleBvh::new(&TriMesh::new(medial.centres.clone(), sheet.triangles.clone()));
-    let mut ids = Vec::with_capacity(planar.positions.len());
-    let boundary_mid: BTreeMap<u32, [u32; 2]> = planar.boundary_midpoints.iter().map(|(e, &v)| (v, *e)).collect();
-    for (i, p) in planar.positions.iter().enumerate() {
-        let id = if i < coarse.len() {
-            coarse[i]
-        } else if let Some(e) = boundary_mid.get(&(i as u32)) {
-            between.get(e).copied().unwrap_or_else(|| out.add(origin + p.x * e1 + p.y * e2, s))
-        } else {
-            let flat = origin + p.x * e1 + p.y * e2;
-            let lifted = bvh.closest_point(flat).map_or(flat, |h| h.point);
-            out.add(lifted, s)
-        };
-        ids.push(id);
-    }
-    Ok(planar.quads.iter().map(|q| q.iter().map(|&v| ids[v as usize]).collect()).collect())
 }

@@ -30,11 +30,21 @@ impl Default for HausdorffOptions {
     }
 }
 
+/// Both directions of [`cage_hausdorff`] and the two-sided figures (`max`, `mean`: the larger
+/// of the two directions).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweptHausdorff {
+    /// Envelope points (ball points inside no other ball) to the proposal surface.
+    pub cage_to_proposal: DistanceStats,
+    /// Proposal points to the envelope (|min_i (|p - c_i| - r_i)|).
+    pub proposal_to_cage: DistanceStats,
+    pub max: f64,
+    pub mean: f64,
+}
+
 /// Two-sided Hausdorff distance between the boundary of the union of the cage's balls and the
-/// proposal surface: envelope points (ball points inside no other ball) to the proposal, and
-/// proposal points to the envelope (|min_i (|p - c_i| - r_i)|). `max` and `mean` are the larger
-/// of the two directions.
-pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOptions) -> Result<DistanceStats, CageError> {
+/// proposal surface (see [`SweptHausdorff`]).
+pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOptions) -> Result<SweptHausdorff, CageError> {
     if cage.mesh.faces.is_empty() || cage.radii.len() != cage.mesh.positions.len() {
         return Err(CageError::EmptyCage("the cage".into()));
     }
@@ -74,7 +84,12 @@ pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOption
         })
         .collect();
     let to_envelope = DistanceStats { max: d.iter().copied().fold(0.0, f64::max), mean: d.iter().sum::<f64>() / d.len().max(1) as f64 };
-    Ok(DistanceStats { max: to_proposal.max.max(to_envelope.max), mean: to_proposal.mean.max(to_envelope.mean) })
+    Ok(SweptHausdorff {
+        cage_to_proposal: to_proposal,
+        proposal_to_cage: to_envelope,
+        max: to_proposal.max.max(to_envelope.max),
+        mean: to_proposal.mean.max(to_envelope.mean),
+    })
 }
 
 /// Balls on a barycentric grid over the fan triangles of every cage face, with spacing at most

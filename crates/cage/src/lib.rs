@@ -11,16 +11,21 @@
 //! [`stats`] counts quads, rims and junction edges; [`hausdorff`] measures the swept balls
 //! against the proposal.
 
+pub mod allquad;
 pub mod build;
 pub mod curves;
 pub mod error;
 pub mod polyline;
 pub mod prune;
+pub mod qmat;
+mod qmat_cage;
 pub mod hausdorff;
+pub mod intersect;
 pub mod quads;
 pub mod radii;
 mod refine;
 pub mod settle;
+mod sheet_cage;
 pub mod sheets;
 pub mod stats;
 pub mod topology;
@@ -32,7 +37,7 @@ pub mod write;
 
 pub use build::{build_cage, CageOptions, CageSize};
 pub use error::CageError;
-pub use hausdorff::{cage_hausdorff, HausdorffOptions};
+pub use hausdorff::{cage_hausdorff, HausdorffOptions, SweptHausdorff};
 pub use radii::{map_radii, RadiusOptions};
 pub use stats::{cage_stats, CageStats};
 pub use types::Cage;

@@ -1,6 +1,7 @@
 //! Topology figures of a cage for reports and acceptance checks: face kinds, boundary loops
 //! (medial rims and holes) and non-manifold junction edges (paper section 3.3).
 
+use crate::intersect::face_intersections;
 use crate::topology::polygon_edge_faces;
 use medialcad_mesh::union_find::UnionFind;
 use crate::Cage;
@@ -22,6 +23,9 @@ pub struct CageStats {
     /// Vertices used by no face.
     pub unused_vertices: usize,
     pub groups: usize,
+    /// Pairs of faces that cross or overlap other than along shared edges (see
+    /// [`crate::intersect::face_intersections`]); 0 for a valid cage.
+    pub face_intersections: usize,
 }
 
 /// The figures of `cage`.
@@ -42,6 +46,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         junction_edges: edges.values().filter(|f| f.len() >= 3).count(),
         unused_vertices: used.iter().filter(|u| !**u).count(),
         groups: mesh.group_names.len(),
+        face_intersections: face_intersections(mesh).len(),
     }
 }
 

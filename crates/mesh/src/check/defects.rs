@@ -55,13 +55,25 @@ pub(super) fn edge_defects(
 /// boxes, then the Möller 1997 triangle-triangle test; `eps` is the plane distance counted as
 /// zero, and pairs meeting only within `touch` of an edge of each (touching) are not counted.
 pub(super) fn self_intersections(mesh: &TriMesh, eps: f64, touch: f64) -> SelfIntersectionReport {
+    let hits = intersecting_triangles(mesh, eps, touch);
+    SelfIntersectionReport {
+        checked: true,
+        pairs: hits.len(),
+        example: hits.into_iter().next(),
+    }
+}
+
+/// Every pair of triangles without a common vertex that cross or overlap (grid broad phase +
+/// Möller 1997 test; plane distances below `eps` count as zero, touching within `touch` of an
+/// edge of both does not count), in broad-phase order.
+pub fn intersecting_triangles(mesh: &TriMesh, eps: f64, touch: f64) -> Vec<IntersectionExample> {
     let boxes: Vec<(DVec3, DVec3)> = (0..mesh.triangles.len())
         .map(|t| {
             let [a, b, c] = mesh.corners(t);
             (a.min(b).min(c) - eps, a.max(b).max(c) + eps)
         })
         .collect();
-    let hits: Vec<IntersectionExample> = overlapping_pairs(&boxes)
+    overlapping_pairs(&boxes)
         .into_par_iter()
         .filter(|&[i, j]| {
             let (ti, tj) = (mesh.triangles[i as usize], mesh.triangles[j as usize]);
@@ -79,10 +91,5 @@ pub(super) fn self_intersections(mesh: &TriMesh, eps: f64, touch: f64) -> SelfIn
                 location,
             })
         })
-        .collect();
-    SelfIntersectionReport {
-        checked: true,
-        pairs: hits.len(),
-        example: hits.into_iter().next(),
-    }
+        .collect()
 }

@@ -9,7 +9,7 @@ use glam::DVec3;
 
 /// A point where triangles `a` and `b` cross or overlap, or `None` when they are disjoint or only
 /// touch along points within `touch` of an edge of each. Plane distances below `eps` count as zero.
-pub(super) fn triangle_intersection(
+pub fn triangle_intersection(
     a: &[DVec3; 3],
     b: &[DVec3; 3],
     eps: f64,

@@ -21,6 +21,8 @@ mod winding;
 
 use glam::DVec3;
 
+pub use defects::intersecting_triangles;
+pub use intersect::triangle_intersection;
 pub use report::{
     BodyReport, BoundaryReport, IntersectionExample, NonManifoldReport, RepairReport,
     SelfIntersectionReport,

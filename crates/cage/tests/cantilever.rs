@@ -1,0 +1,46 @@
+//! Acceptance of issue 4 on a real topology-optimization result, the bundled top3d cantilever
+//! (tests/data/cantilever_top3d, tests/data/README.md): fully automatic, at most 2 % as many
+//! cage faces as the remeshed proposal has triangles, all quads, and the swept balls within 3 %
+//! of the proposal's bounding-box diagonal in both directions (an independent measure against
+//! the proposal geometry).
+
+use std::path::PathBuf;
+
+use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, Cage, CageOptions, HausdorffOptions};
+use medialcad_medial::{medial_axis, MedialOptions};
+use medialcad_mesh::check::{check_and_repair, RepairOptions};
+use medialcad_mesh::io::read_tri_mesh;
+use medialcad_mesh::progress::NoProgress;
+use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+use medialcad_mesh::TriMesh;
+
+/// The repaired and remeshed cantilever and its automatic cage, as the CLI makes them.
+fn cantilever_cage() -> (TriMesh, TriMesh, Cage) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/cantilever_top3d/cantilever_60x4x20.stl");
+    let (repaired, _) = check_and_repair(&read_tri_mesh(path).expect("read"), &RepairOptions::default()).expect("repair");
+    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
+    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    let cage = build_cage(&medial, &remeshed, &CageOptions::default(), &NoProgress).expect("cage");
+    (repaired, remeshed, cage)
+}
+
+#[test]
+fn the_cantilever_cage_fits_the_face_budget_and_is_all_quads() {
+    let (_, remeshed, cage) = cantilever_cage();
+    let stats = cage_stats(&cage);
+    assert!(stats.faces as f64 <= 0.02 * remeshed.triangles.len() as f64, "{} faces for {} triangles", stats.faces, remeshed.triangles.len());
+    assert!(stats.non_quad_faces.is_empty(), "non-quads {:?}", stats.non_quad_faces);
+    assert!(cage.radii.iter().all(|r| *r > 0.0 && r.is_finite()));
+}
+
+#[test]
+#[ignore = "issue 4 acceptance not met yet: no self-intersections and 3 % in both directions (see reports/cage_acceptance.csv)"]
+fn the_cantilever_cage_reproduces_the_proposal_within_three_percent() {
+    let (repaired, _, cage) = cantilever_cage();
+    let stats = cage_stats(&cage);
+    assert_eq!(stats.face_intersections, 0);
+    let diagonal = repaired.bbox().map(|(lo, hi)| lo.distance(hi)).expect("bbox");
+    let d = cage_hausdorff(&cage, &repaired, &HausdorffOptions::default()).expect("metric");
+    assert!(d.cage_to_proposal.max <= 0.03 * diagonal, "balls to proposal {:.2} % of the diagonal", 100.0 * d.cage_to_proposal.max / diagonal);
+    assert!(d.proposal_to_cage.max <= 0.03 * diagonal, "proposal to balls {:.2} % of the diagonal", 100.0 * d.proposal_to_cage.max / diagonal);
+}

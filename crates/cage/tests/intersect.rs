@@ -1,0 +1,47 @@
+//! The "no cage face intersects another except along shared edges" check on hand-made quads.
+
+use glam::DVec3;
+use medialcad_cage::intersect::face_intersections;
+use medialcad_mesh::PolyMesh;
+
+fn mesh(positions: Vec<DVec3>, faces: Vec<Vec<u32>>) -> PolyMesh {
+    PolyMesh { positions, faces, ..Default::default() }
+}
+
+/// The unit square in the plane z = `z`, as four vertices.
+fn square_at(z: f64) -> Vec<DVec3> {
+    vec![DVec3::new(0.0, 0.0, z), DVec3::new(1.0, 0.0, z), DVec3::new(1.0, 1.0, z), DVec3::new(0.0, 1.0, z)]
+}
+
+#[test]
+fn crossing_quads_are_found_and_disjoint_ones_are_not() {
+    // A horizontal square and a vertical one through its middle.
+    let mut p = square_at(0.0);
+    p.extend([DVec3::new(0.5, -0.5, -0.5), DVec3::new(0.5, 1.5, -0.5), DVec3::new(0.5, 1.5, 0.5), DVec3::new(0.5, -0.5, 0.5)]);
+    let crossing = mesh(p.clone(), vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]]);
+    assert_eq!(face_intersections(&crossing), vec![[0, 1]]);
+    // Lifted above the square, the vertical quad misses it.
+    let lifted: Vec<DVec3> = p.iter().enumerate().map(|(i, q)| if i >= 4 { *q + DVec3::Z } else { *q }).collect();
+    assert!(face_intersections(&mesh(lifted, vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]])).is_empty());
+}
+
+#[test]
+fn faces_meeting_along_shared_edges_do_not_count() {
+    // Three quads on one junction edge (x = 0..1 on the x axis) at 120 degrees, and a fourth
+    // folded onto the first beyond the edge.
+    let mut p = vec![DVec3::ZERO, DVec3::X];
+    let mut faces = Vec::new();
+    for k in 0..3 {
+        let a = k as f64 * 2.0 * std::f64::consts::PI / 3.0;
+        let d = DVec3::new(0.0, a.cos(), a.sin());
+        let i = p.len() as u32;
+        p.extend([DVec3::X + d, d]);
+        faces.push(vec![0, 1, i, i + 1]);
+    }
+    assert!(face_intersections(&mesh(p.clone(), faces.clone())).is_empty());
+    // A coplanar quad overlapping the first one without sharing a vertex is an overlap.
+    let i = p.len() as u32;
+    p.extend([DVec3::new(0.25, 0.25, 0.0), DVec3::new(0.75, 0.25, 0.0), DVec3::new(0.75, 0.75, 0.0), DVec3::new(0.25, 0.75, 0.0)]);
+    faces.push(vec![i, i + 1, i + 2, i + 3]);
+    assert_eq!(face_intersections(&mesh(p, faces)), vec![[0, 3]]);
+}
