@@ -60,22 +60,35 @@ impl TetMesh {
     }
 
     /// The same mesh with nodes and elements renumbered along the Morton (Z-order) curve of
-    /// their positions (element: centroid of the corners), ties by old number. Neighbours get
-    /// close numbers, so stiffness rows share cache lines: on a 1M-dof TetGen Tet10 beam SpMV
-    /// runs 2.8x faster than with TetGen's corners-then-edge-nodes numbering.
+    /// their positions (element: centroid of the corners), ties by old number; corner nodes stay
+    /// numbered before mid-edge nodes (mesh.json readers rely on it). Neighbours get close
+    /// numbers, so stiffness rows share cache lines: on a 1M-dof TetGen Tet10 beam SpMV runs
+    /// 2.8x faster than in TetGen's order (either way round the corners-first split).
     pub fn spatially_ordered(&self) -> TetMesh {
         let Some(&first) = self.nodes.first() else {
             return self.clone();
         };
         let (lo, hi) = self.nodes.iter().fold((first, first), |(lo, hi), &p| (lo.min(p), hi.max(p)));
         let key = |p: DVec3| morton_key(p, lo, (hi - lo).max_element());
-        let node_order = sorted_by_key(self.nodes.iter().map(|&p| key(p)));
+        let mut mid_edge = vec![true; self.nodes.len()];
+        for e in 0..self.n_elements() {
+            self.element(e)[..4].iter().for_each(|&v| mid_edge[v as usize] = false);
+        }
+        // Morton keys use 63 bits; the top bit puts mid-edge nodes after the corners.
+        let node_order =
+            sorted_by_key(self.nodes.iter().zip(&mid_edge).map(|(&p, &m)| key(p) | u64::from(m) << 63));
+        let centroid = |e: usize| self.element(e)[..4].iter().map(|&v| self.nodes[v as usize]).sum::<DVec3>() / 4.0;
+        let element_order = sorted_by_key((0..self.n_elements()).map(|e| key(centroid(e))));
+        self.renumbered(&node_order, &element_order)
+    }
+
+    /// The same mesh with node `node_order[i]` as node i and element `element_order[e]` as
+    /// element e (both permutations).
+    pub fn renumbered(&self, node_order: &[usize], element_order: &[usize]) -> TetMesh {
         let mut new_number = vec![0u32; self.nodes.len()];
         for (new, &old) in node_order.iter().enumerate() {
             new_number[old] = new as u32;
         }
-        let centroid = |e: usize| self.element(e)[..4].iter().map(|&v| self.nodes[v as usize]).sum::<DVec3>() / 4.0;
-        let element_order = sorted_by_key((0..self.n_elements()).map(|e| key(centroid(e))));
         TetMesh {
             nodes: node_order.iter().map(|&i| self.nodes[i]).collect(),
             order: self.order,

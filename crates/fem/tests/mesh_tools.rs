@@ -21,24 +21,35 @@ fn structured_box_is_positive_and_fills_the_box() {
     assert!(TetMesh::structured_box(DVec3::ONE, DVec3::ZERO, [1, 1, 1]).is_err());
 }
 
-/// Mean |i - j| over the node pairs of each element (the stiffness matrix's bandwidth measure).
+/// Mean |i - j| over the pairs of corner nodes and the pairs of mid-edge nodes of each element
+/// (how far apart the matrix columns of one row lie within each of the two node ranges).
 fn mean_index_distance(m: &TetMesh) -> f64 {
     let (mut sum, mut count) = (0.0, 0.0);
     for e in 0..m.n_elements() {
-        for &a in m.element(e) {
-            for &b in m.element(e) {
-                sum += (a as f64 - b as f64).abs();
-                count += 1.0;
+        for part in [&m.element(e)[..4], &m.element(e)[4..]] {
+            for &a in part {
+                for &b in part {
+                    sum += (a as f64 - b as f64).abs();
+                    count += 1.0;
+                }
             }
         }
     }
     sum / count
 }
 
+/// A scrambled (but fixed) permutation of 0..n.
+fn scramble(n: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 17);
+    order
+}
+
 #[test]
 fn spatial_ordering_keeps_the_elements_and_narrows_the_band() {
     let mut q = mesh([8, 6, 5]).to_tet10();
     q.region = (0..q.n_elements()).map(|e| (e % 3) as u32).collect();
+    let q = q.renumbered(&scramble(q.nodes.len()), &scramble(q.n_elements()));
     let s = q.spatially_ordered();
     assert_eq!((s.nodes.len(), s.n_elements(), s.order), (q.nodes.len(), q.n_elements(), q.order));
     // The same elements (as node positions, with their region tags), only renumbered.
@@ -54,10 +65,14 @@ fn spatial_ordering_keeps_the_elements_and_narrows_the_band() {
     after.sort();
     assert_eq!(before, after);
     assert!((s.volume() - q.volume()).abs() < 1e-12 * q.volume());
-    // Corners first, then edge nodes: element nodes far apart; Morton order: close together.
     let (wide, narrow) = (mean_index_distance(&q), mean_index_distance(&s));
-    println!("mean index distance within elements: {wide:.1} before, {narrow:.1} after");
-    assert!(narrow < 0.5 * wide);
+    println!("mean index distance within elements: {wide:.1} scrambled, {narrow:.1} Morton");
+    assert!(narrow < 0.2 * wide);
+    // Corner nodes get the numbers 0 .. corners - 1 (mid-edge nodes after them).
+    let corners: std::collections::BTreeSet<u32> =
+        (0..s.n_elements()).flat_map(|e| s.element(e)[..4].to_vec()).collect();
+    assert_eq!(corners.len(), 9 * 7 * 6);
+    assert_eq!(corners.last().copied(), Some(corners.len() as u32 - 1));
     assert_eq!(s, q.spatially_ordered(), "deterministic");
 }
 

@@ -98,12 +98,20 @@ impl CholeskyFactor {
             .map_err(|_| out_of_memory("solve workspace"))
     }
 
-    /// Solves A x = b in place for the column-major n x k block `rhs` (k right-hand sides).
-    pub fn solve_in_place(&self, rhs: &mut [f64]) -> Result<(), FemError> {
+    /// Solves A x = b in place for the column-major n x k block `rhs` (k right-hand sides);
+    /// the workspace (O(n k)) not fitting in memory is an error.
+    pub fn try_solve_in_place(&self, rhs: &mut [f64]) -> Result<(), FemError> {
         let k = rhs.len().checked_div(self.symbolic.nrows()).unwrap_or(0);
         let mut mem = self.solve_scratch(k)?;
         self.solve_with(rhs, &mut mem);
         Ok(())
+    }
+
+    /// `try_solve_in_place` for callers without an error path (aborts if out of memory).
+    pub fn solve_in_place(&self, rhs: &mut [f64]) {
+        let k = rhs.len().checked_div(self.symbolic.nrows()).unwrap_or(0);
+        let mut mem = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, Par::rayon(0)));
+        self.solve_with(rhs, &mut mem);
     }
 
     /// `solve_in_place` with the workspace `mem` from `solve_scratch` (for as many or more

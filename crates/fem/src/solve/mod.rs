@@ -126,7 +126,7 @@ fn solve_cholesky(analysis: CholeskyAnalysis, reduced: &Reduced) -> Result<Solut
     let factor = analysis.factorize(&reduced.matrix)?;
     let setup_time = setup.elapsed();
     let mut rhs: Vec<f64> = reduced.rhs.concat();
-    factor.solve_in_place(&mut rhs)?;
+    factor.try_solve_in_place(&mut rhs)?;
     let n = reduced.matrix.n_rows.max(1);
     Ok(Solution {
         displacements: rhs.chunks(n).take(reduced.rhs.len()).map(|u| reduced.expand(u)).collect(),
