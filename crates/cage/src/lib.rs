@@ -2,14 +2,16 @@
 //! sections 3.3 and 3.4.2).
 //!
 //! [`build_cage`] makes the cage automatically: [`prune`] (scale axis) -> [`sheets`] (region
-//! growing, cut at junctions and creases) -> [`curves`] (rims, shared junction chains) ->
-//! [`polyline`] (fairing, resampling, corners) -> [`quads`] (CDT, pairing, all-quad split) with
-//! [`settle`] for rim points; what is curve-like outside the sheets becomes [`tubes`] (one quad
-//! strip per branch, quad hubs at nodes); then [`radii`] (nearest-neighbour radii, smoothing,
-//! refinement).
+//! growing, cut at junctions and creases, noise dropped), then two paths (chosen by the
+//! swept-ball Hausdorff within the face budget, see [`build`]): the sheet path ([`curves`]: rims,
+//! shared junction chains; [`polyline`]: fairing, resampling, corners; [`quads`]: CDT, pairing,
+//! all-quad split; [`settle`] for rim points) and the Q-MAT path ([`qmat`]: sphere-quadric edge
+//! collapse; [`allquad`]: sheet groups, quad pairing; midpoint split); what is curve-like
+//! outside the sheets becomes [`tubes`] (one quad strip per branch, quad hubs at nodes); then
+//! [`radii`] (nearest-neighbour radii, smoothing, refinement).
 //! [`user`] reads a hand-made cage instead; [`mod@write`] writes `cage.obj` and `cage_radii.csv`;
-//! [`stats`] counts quads, rims and junction edges; [`hausdorff`] measures the swept balls
-//! against the proposal.
+//! [`stats`] counts quads, rims, junction edges and crossing faces ([`intersect`]);
+//! [`hausdorff`] measures the swept balls against the proposal.
 
 pub mod allquad;
 pub mod build;
