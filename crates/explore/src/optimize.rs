@@ -179,11 +179,9 @@ impl StudyContext<'_> {
         self.rows.iter().filter(|r| r.model == "proposal").cloned().collect()
     }
 
-    /// A designer for `targets` with FE settings `fe`; FE scratch output goes to `scratch`.
+    /// A designer for `targets` (checked by [`check_groups`]) with FE settings `fe`; FE scratch
+    /// output goes to `scratch`.
     pub fn designer<'b>(&'b self, targets: &'b [Target], fe: &CoarseFe, scratch: PathBuf) -> Result<Designer<'b>, ExploreError> {
-        for t in targets {
-            t.select(&self.reconstruction.base_cage.mesh.group_names)?;
-        }
         let (model, element_size) = fe.apply(&self.study.fe_model, self.element_size);
         Ok(Designer {
             cage: &self.reconstruction.base_cage,
@@ -245,6 +243,17 @@ impl StudyContext<'_> {
         let contained = containment(&part, self.space, CONTAINMENT_SAMPLES);
         Ok(rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())))
     }
+}
+
+/// Checks that every optimization variable and sweep parameter selects cage groups, right after
+/// the cage is made (before any FE).
+pub fn check_groups(study: &LoadedStudy, cage: &medialcad_cage::Cage) -> Result<(), ExploreError> {
+    let variables = study.study.optimization.iter().flat_map(|o| o.variables.iter().map(Variable::target));
+    let parameters = study.study.sweep.iter().flat_map(|s| s.targets());
+    for target in variables.chain(parameters) {
+        target.select(&cage.mesh.group_names)?;
+    }
+    Ok(())
 }
 
 /// What optimization or a sweep adds to the report: table rows, Markdown, figures.

@@ -129,6 +129,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let remesh = RemeshOptions { target_edge_length: spec.edge_length, ..Default::default() };
     let surface = prepare_surface(&read_proposal(study)?, &RepairOptions::default(), &remesh, progress)?;
     let result = reconstruct(&surface, &options, progress)?;
+    crate::optimize::check_groups(study, &result.base_cage)?;
     let summary = write_reconstruction(&dir.join("reconstruction"), &surface, &result, &options, Vec::new())?;
 
     // Both parts are remeshed to the FE element size first, so that their tet meshes have the

@@ -71,6 +71,11 @@ impl SweepSpec {
         Target { kind: p.kind, groups: p.groups.clone() }
     }
 
+    /// The swept parameters.
+    pub fn targets(&self) -> Vec<Target> {
+        self.parameters.iter().map(|p| self.target(p)).collect()
+    }
+
     /// The variants: every combination of values, the first parameter varying slowest.
     pub fn variants(&self) -> Vec<Vec<f64>> {
         let mut out: Vec<Vec<f64>> = vec![Vec::new()];
@@ -83,7 +88,7 @@ impl SweepSpec {
 
 /// Runs the sweep and returns its report part (`sweep.csv` written into the study folder).
 pub fn run_sweep(context: &StudyContext, spec: &SweepSpec, progress: &dyn Progress) -> Result<ReportPart, ExploreError> {
-    let targets: Vec<Target> = spec.parameters.iter().map(|p| spec.target(p)).collect();
+    let targets = spec.targets();
     let scratch = context.dir.join("sweep_scratch");
     let designer = context.designer(&targets, &spec.fe, scratch.clone())?;
     let variants = spec.variants();

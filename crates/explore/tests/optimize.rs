@@ -105,6 +105,17 @@ fn bad_optimization_and_sweep_tables_are_rejected_before_work() {
     }
 }
 
+#[test]
+fn a_group_glob_that_selects_nothing_is_an_error_before_any_fe() {
+    let dir = repo().join("target").join("study-tests").join("optimize-glob");
+    let table = "[optimization]\n[[optimization.variable]]\nkind = \"rim_scale\"\ngroups = \"tube*\"\nmin = 0.5\nmax = 1.5\n";
+    let _ = std::fs::remove_dir_all(dir.join("glob"));
+    let study = load_study(&write_study(&dir, "glob.toml", &format!("{PLATE}{table}"))).unwrap();
+    let e = run_study(&study, &dir, &medialcad_mesh::progress::NoProgress).unwrap_err().to_string();
+    assert!(e.contains("tube*") && e.contains("sheet0"), "{e}");
+    assert!(!dir.join("glob").join("fe_proposal").exists(), "FE ran before the check");
+}
+
 /// The plate study with a cheap optimization (coarse Tet4 evaluations) and a two-variant sweep.
 /// The radius scale starts at 0.9, a thinner plate than the proposal: every thickening up to the
 /// design-space faces (3 % of V outside) lowers k.

@@ -60,10 +60,11 @@ impl Target {
         format!("{}:{}", self.kind.name(), self.groups)
     }
 
-    /// The cage groups selected, in cage order; an error when none match.
+    /// The cage groups selected, in cage order; an error when none match (except for the radius
+    /// scale of "all", which needs no groups).
     pub fn select(&self, group_names: &[String]) -> Result<Vec<String>, ExploreError> {
         let chosen: Vec<String> = group_names.iter().filter(|g| self.groups == "all" || glob_match(&self.groups, g)).cloned().collect();
-        if chosen.is_empty() {
+        if chosen.is_empty() && !(self.kind == ParameterKind::RadiusScale && self.groups == "all") {
             return Err(ExploreError::Input(format!(
                 "parameter {}: no cage group matches '{}' (groups: {})",
                 self.label(),
@@ -93,6 +94,9 @@ impl Target {
     /// The value the groups have before any parameter edit (the first selected group's setting
     /// after the study's own edits; radius scales start at 1).
     pub fn current(&self, cage: &Cage, solid: &SolidOptions, edits: &Edits) -> Result<f64, ExploreError> {
+        if self.kind == ParameterKind::RadiusScale {
+            return Ok(1.0);
+        }
         let (_, options) = medialcad_solid::apply_edits(cage, solid, edits)?;
         let group = self.select(&cage.mesh.group_names)?.remove(0);
         let local = options.groups.get(&group);
