@@ -14,8 +14,9 @@
 //! Hausdorff 2.22 / 5.38 % of the diagonal against 2.36 / 5.59 %, balls to proposal / proposal
 //! to balls). Measured (`cargo run --release -p medialcad-cage --example cage_report`,
 //! `reports/cage_acceptance.csv`): the Q-MAT path is taken on the top3d cantilever (the sheet
-//! path exceeds the budget there), the sheet path on the analytic plate and Y and on most SimJEB
-//! designs, where the Q-MAT collapse stops above the budget (noise topology at the junctions).
+//! path's 353 faces exceed its budget of 259), the sheet path on SimJEB 30, 40 and 252, where the
+//! Q-MAT collapse stops above the budget (noise topology at the junctions). The analytic plate,
+//! Y and frame tests pass with the chosen cages.
 
 use glam::DVec3;
 use medialcad_medial::MedialMesh;
