@@ -62,6 +62,12 @@ fn pearson(a: &[f64], b: &[f64]) -> f64 {
 
 /// The cantilever exactly as setup.json describes it.
 fn cantilever() -> SimpProblem {
+    cantilever_with_tip_skew(0.0)
+}
+
+/// The cantilever with the load on the tip node (60, 0, 0) scaled by 1 + `skew` (breaks the
+/// y symmetry by that relative amount).
+fn cantilever_with_tip_skew(skew: f64) -> SimpProblem {
     let grid = Grid { nelx: 60, nely: 4, nelz: 20, h: 1.0, origin: DVec3::ZERO };
     let mut fixed = vec![false; 3 * grid.n_nodes()];
     let mut force = vec![0.0; 3 * grid.n_nodes()];
@@ -74,22 +80,41 @@ fn cantilever() -> SimpProblem {
     for iy in 0..=4 {
         force[3 * grid.node([60, iy, 0]) + 2] = -1.0;
     }
+    force[3 * grid.node([60, 0, 0]) + 2] *= 1.0 + skew;
     assert_eq!(fixed.iter().filter(|&&f| f).count(), 315);
     SimpProblem { grid, roles: vec![ElementRole::Design; grid.n_elements()], fixed, load_cases: vec![(1.0, force)] }
 }
 
-/// The full run (about 150-200 OC iterations, 80-110 s on 2 shared cores with the direct
-/// solver): `cargo test -p medialcad-topopt --test cantilever -- --ignored`.
+/// The full run (200 OC iterations, 110-145 s on 2 cores shared with other jobs, load average
+/// 5 to 8, direct solver): `cargo test --release -p medialcad-topopt --test cantilever --
+/// --ignored`. It stops at maxloop with change 0.010-0.03: the OC steps are those of top3d, but
+/// the y-symmetric problem leaves its symmetric saddle by round-off, later here than in the
+/// reference runs (largest changes around iterations 70-100), so tolx is not reached by 200;
+/// the next test breaks the symmetry at the reference runs' round-off level and converges.
 #[test]
-#[ignore = "full 60x4x20 optimization, 80-110 s; the reduced test below always runs"]
+#[ignore = "full 60x4x20 optimization, 110-145 s; the reduced test below always runs"]
 fn top3d_cantilever_matches_reference() {
+    check_against_reference(&cantilever());
+}
+
+/// The same with the y symmetry broken by a relative 1e-11 on one tip load (the size of the
+/// round-off asymmetry of the reference runs after one iteration, see setup.json): the OC loop
+/// then leaves the symmetric saddle early and stops at tolx within 200 iterations (134 here).
+#[test]
+#[ignore = "full 60x4x20 optimization, about 150 s"]
+fn top3d_cantilever_converges_once_symmetry_is_broken() {
+    let result = check_against_reference(&cantilever_with_tip_skew(1e-11));
+    assert!(result.converged, "{} iterations", result.history.len());
+}
+
+/// Runs setup.json's options on `problem` and checks compliance, volume and Pearson correlation.
+fn check_against_reference(problem: &SimpProblem) -> medialcad_topopt::SimpResult {
     let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/cantilever_top3d");
     let reference = read_npy(&data.join("cantilever_60x4x20_xPhys.npy"));
     assert_eq!(reference.shape, vec![4, 60, 20]);
-    let problem = cantilever();
     let options = setup_options();
     let start = std::time::Instant::now();
-    let result = optimize(&problem, &options, &mut |_| {}).unwrap();
+    let result = optimize(problem, &options, &mut |_| {}).unwrap();
     let seconds = start.elapsed().as_secs_f64();
     let g = problem.grid;
     // xPhys[iy, ix, iz] and its mirror image in y.
@@ -108,6 +133,7 @@ fn top3d_cantilever_matches_reference() {
     assert!(((c - 2417.66) / 2417.66).abs() < 0.01, "compliance {c}");
     assert!((result.volume_fraction - 0.3).abs() < 1e-3, "volume fraction {}", result.volume_fraction);
     assert!(r >= 0.95, "Pearson {r}");
+    result
 }
 
 /// The options of setup.json.
