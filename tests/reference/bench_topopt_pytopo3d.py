@@ -118,7 +118,8 @@ def main():
             "total_s": round(wall, 1),
             "per_iteration_s": round(loop / its, 2),
             "load_average": f"{la:.1f}",
-            "notes": "per iteration = optimization loop time / iterations (setup and output excluded); one run",
+            "notes": "grid rounded up to 200x104x56 for the multigrid (3.6M dofs, 9.1 GB peak); per iteration = "
+            "optimization loop time (with the final 1e-8 solve) / iterations, setup and output excluded; one run",
         })
     out = Path(args.output)
     out.parent.mkdir(parents=True, exist_ok=True)
