@@ -5,8 +5,9 @@
 //! and parallel to it (normals within `max_angle_deg`) are covered. A region covered above
 //! `min_fraction` is kept: its footprint (covered cells, closed by one cell, islands under four
 //! cells dropped, corner-only contacts filled) is extruded inward into a closed body whose outer
-//! face lies exactly on the design-space face, by `thickness` or half the proposal's median
-//! local thickness under the footprint (its medial radius there), whichever is smaller.
+//! face lies exactly on the design-space face, by `thickness` or a quarter of the proposal's
+//! median local thickness under the footprint (half its medial radius there), whichever is
+//! smaller, so that the reconstruction keeps most of the part.
 
 use std::collections::HashMap;
 use std::f64::consts::TAU;
@@ -88,7 +89,7 @@ pub fn kept_regions(regions: &[Region], proposal: &TriMesh, options: &KeptOption
         if fraction >= options.min_fraction {
             let footprint = chart.clean(&covered, &mask);
             if footprint.iter().any(|&c| c) {
-                let depth = options.thickness.min(0.5 * chart.median_thickness(&footprint, &bvh, options.distance));
+                let depth = options.thickness.min(0.25 * chart.median_thickness(&footprint, &bvh, options.distance));
                 let body = chart.extrude(&footprint, depth);
                 entry.kept = true;
                 entry.body_volume = body.signed_volume();

@@ -162,7 +162,11 @@ fn cantilever_keeps_wall_and_tip() {
             .filter(|n| n.x * sign >= 30f64.to_radians().cos() * n.length())
             .map(|n| 0.5 * n.x.abs())
             .sum();
-        let footprint = region.body_volume / OPTIONS.thickness;
+        // The body's outer face: its triangles on the plane.
+        let footprint: f64 = (0..body.triangles.len())
+            .filter(|&t| body.corners(t).iter().all(|p| p.x == x))
+            .map(|t| 0.5 * body.face_normal_scaled(t).length())
+            .sum();
         eprintln!("{}: footprint {footprint:.2} >= projected facets {facets:.2}", region.name);
         assert!(facets > 1.0 && footprint >= facets, "{}: footprint {footprint} vs facets {facets}", region.name);
     }
@@ -213,5 +217,32 @@ fn ge_bracket_bolt_holes_and_lugs_are_kept_cylinders() {
     assert_eq!(lugs, 2, "{coverage:#?}");
     for k in coverage.iter().filter(|k| k.kept) {
         eprintln!("GE kept {}: {:?}, area {:.1}, covered {:.3}", k.name, k.surface, k.area, k.covered_fraction);
+    }
+}
+
+/// Bad `[non_design]` tables are rejected when the study is loaded, naming what is wrong.
+#[test]
+fn bad_non_design_tables_are_rejected_on_load() {
+    let dir = repo().join("target/nondesign-tests");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let base = r#"
+design_space = { box = { min = [0.0, 0.0, 0.0], max = [100.0, 10.0, 10.0] } }
+[proposal]
+file = "../../fe_models/cantilever_box.stl"
+[fe]
+model = "../../fe_models/cantilever_box.toml"
+"#;
+    let cases = [
+        ("[non_design.auto]\nmin_fractoin = 0.1\n", "min_fractoin"),
+        ("[non_design.auto]\nmin_fraction = 1.5\n", "min_fraction"),
+        ("[[non_design.body]]\nname = \"pad\"\nbox = { min = [0.0, 0.0, 0.0], max = [1.0, 1.0, 1.0] }\ncylinder = { centre = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1.0, length = 1.0 }\n", "'pad': give exactly one"),
+        ("[[non_design.body]]\nname = \"rings\"\nfile = \"no_rings.stl\"\n", "no_rings.stl"),
+        ("[[non_design.body]]\nname = \"boss\"\ncylinder = { centre = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 0.0], radius = 1.0, length = 1.0 }\n", "'boss'"),
+    ];
+    for (i, (table, expected)) in cases.iter().enumerate() {
+        let path = dir.join(format!("bad_non_design_{i}.toml"));
+        std::fs::write(&path, format!("{base}{table}")).expect("write");
+        let e = medialcad_explore::load_study(&path).expect_err(expected).to_string();
+        assert!(e.contains(expected), "{e}");
     }
 }
