@@ -82,6 +82,20 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Result<Wedges, SolidEr
         if faces.len() < 2 {
             continue;
         }
+        if let &[f0, f1] = &faces[..] {
+            // A manifold edge joins the sides by orientation alone, which stays right where the
+            // two faces fold onto each other and the angles below cannot tell the sides apart.
+            let flip = runs_from(&mesh.faces[f0 as usize], a, b) == runs_from(&mesh.faces[f1 as usize], a, b);
+            for v in [a, b] {
+                for side in [TOP, BOTTOM] {
+                    let other = if flip { 1 - side } else { side };
+                    let (x, y) = (side_corner(f0, v, side), side_corner(f1, v, other));
+                    links[x].push(y);
+                    links[y].push(x);
+                }
+            }
+            continue;
+        }
         let sorted = sorted_around(mesh, p[a as usize], p[b as usize], faces);
         let t = (p[b as usize] - p[a as usize]).normalize_or_zero();
         for i in 0..sorted.len() {
@@ -148,6 +162,12 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Result<Wedges, SolidEr
         normals,
         face_normal,
     })
+}
+
+/// Whether `face` has `b` right after `a` in its winding.
+fn runs_from(face: &[u32], a: u32, b: u32) -> bool {
+    let n = face.len();
+    (0..n).any(|k| face[k] == a && face[(k + 1) % n] == b)
 }
 
 /// The faces on edge `a b` sorted counter-clockwise about `b - a`, each with its unit direction
