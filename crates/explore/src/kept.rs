@@ -67,11 +67,11 @@ pub fn kept_regions(regions: &[Region], proposal: &TriMesh, options: &KeptOption
             chart.raster(&region.mesh.corners(t), &mut mask);
         }
         let mut covered = vec![false; chart.cells()];
-        for t in 0..proposal.triangles.len() {
+        for (t, normal) in normals.iter().enumerate() {
             let corners = proposal.corners(t);
             let centre = (corners[0] + corners[1] + corners[2]) / 3.0;
             let near = corners.iter().all(|&p| region.surface.distance(p) <= options.distance);
-            if near && normals[t].dot(region.surface.normal(centre)) >= cos {
+            if near && normal.dot(region.surface.normal(centre)) >= cos {
                 chart.raster(&corners, &mut covered);
             }
         }
@@ -196,7 +196,7 @@ impl Chart {
                 let c = self.origin + DVec2::new((i as f64 + 0.5) * self.h[0], (j as f64 + 0.5) * self.h[1]);
                 let w = [(uv[1] - c).perp_dot(uv[2] - c), (uv[2] - c).perp_dot(uv[0] - c), (uv[0] - c).perp_dot(uv[1] - c)];
                 if w.iter().all(|&x| x * area.signum() >= tolerance) {
-                    if let Some(cell) = self.index(i, j as i64) {
+                    if let Some(cell) = self.index(i, j) {
                         cells[cell] = true;
                     }
                 }

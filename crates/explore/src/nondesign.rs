@@ -134,7 +134,7 @@ impl NonDesignSpec {
                 body.file = Some(full);
             }
             if let Some(b) = &body.cuboid {
-                if (0..3).any(|i| !(b.min[i] < b.max[i])) {
+                if (0..3).any(|i| b.max[i].partial_cmp(&b.min[i]) != Some(std::cmp::Ordering::Greater)) {
                     return Err(format!("{what}: box min {:?} must be below max {:?}", b.min, b.max));
                 }
             }
