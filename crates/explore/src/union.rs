@@ -19,7 +19,8 @@ use medialcad_mesh::TriMesh;
 use crate::ExploreError;
 
 /// The union of closed, outward, manifold surfaces (named for the error message) as one closed
-/// 2-manifold triangle mesh.
+/// 2-manifold triangle mesh, welded and checked ([`crate::pipeline::checked_surface`]): a part
+/// that intersects itself gives a union that is not manifold once welded, which is an error.
 pub fn union_all(parts: &[(&str, &TriMesh)]) -> Result<TriMesh, ExploreError> {
     let solids = parts
         .iter()
@@ -35,7 +36,10 @@ pub fn union_all(parts: &[(&str, &TriMesh)]) -> Result<TriMesh, ExploreError> {
     if union.status() != Error::NoError {
         return Err(ExploreError::Input(format!("union failed: {:?}", union.status())));
     }
-    Ok(from_gl(&union.get_mesh_gl64(-1)))
+    let names: Vec<&str> = parts.iter().map(|(name, _)| *name).collect();
+    let (welded, _) = crate::pipeline::checked_surface(&from_gl(&union.get_mesh_gl64(-1)), &medialcad_mesh::check::RepairOptions::default())
+        .map_err(|e| ExploreError::Input(format!("union of {}: {e} (does one of the parts intersect itself?)", names.join(", "))))?;
+    Ok(welded)
 }
 
 fn to_gl(mesh: &TriMesh) -> MeshGL64 {
