@@ -119,7 +119,12 @@ fn a_group_glob_that_selects_nothing_is_an_error_before_any_fe() {
 /// The plate study with a cheap optimization (coarse Tet4 evaluations) and a two-variant sweep.
 /// The radius scale starts at 0.9, a thinner plate than the proposal: every thickening up to the
 /// design-space faces (3 % of V outside) lowers k.
+/// Kept non-design slabs are off: at the test's 6 mm remeshing a 1.5 mm slab on the plate faces
+/// cannot be resolved, and the optimizer, not the union, is under test here.
 const PLATE_OPTIMIZATION: &str = r#"
+[non_design.auto]
+enabled = false
+
 [optimization]
 objective = "sum_k"
 max_evaluations = 20
