@@ -29,6 +29,7 @@ use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
+use crate::doublets::remove_doublets;
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
 use crate::sheets::segment_sheets;
@@ -151,7 +152,8 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         progress.end();
     }
     let mut cages = Vec::new();
-    for (mesh, groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
+    for (mut mesh, mut groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
+        remove_doublets(&mut mesh, &mut groups);
         cages.push(map_radii(mesh, groups, &pruned, &options.radius)?);
     }
     if cages.is_empty() {

@@ -16,6 +16,7 @@
 pub mod allquad;
 pub mod build;
 pub mod curves;
+pub mod doublets;
 pub mod error;
 pub mod polyline;
 pub mod prune;
