@@ -3,7 +3,7 @@
 
 use crate::intersect::face_intersections;
 use crate::topology::polygon_edge_faces;
-use medialcad_mesh::union_find::UnionFind;
+use medialcad_mesh::union_find::edge_components;
 use crate::Cage;
 
 /// Counts describing a cage.
@@ -42,7 +42,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         quads: mesh.faces.len() - non_quad_faces.len(),
         non_quad_faces,
         boundary_edges: boundary.len(),
-        boundary_loops: components(mesh.positions.len(), &boundary),
+        boundary_loops: edge_components(mesh.positions.len(), boundary.iter().copied()),
         junction_edges: edges.values().filter(|f| f.len() >= 3).count(),
         unused_vertices: used.iter().filter(|u| !**u).count(),
         groups: mesh.group_names.len(),
@@ -50,20 +50,3 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
     }
 }
 
-/// Number of connected components of the graph spanned by `edges`.
-fn components(n: usize, edges: &[[u32; 2]]) -> usize {
-    let mut sets = UnionFind::new(n);
-    let mut on_edge = vec![false; n];
-    let mut count = 0usize;
-    for &[a, b] in edges {
-        for v in [a, b] {
-            if !std::mem::replace(&mut on_edge[v as usize], true) {
-                count += 1;
-            }
-        }
-        if sets.union(a, b) {
-            count -= 1;
-        }
-    }
-    count
-}

@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use glam::DVec3;
 use medialcad_cage::qmat::{QmatOptions, Simplifier};
 use medialcad_medial::MedialMesh;
+use medialcad_mesh::union_find::edge_components;
 
 /// A 20 x 20 grid of unit squares in z = 0 without the 4 x 4 squares at 8..12 (a hole).
 fn holed_plate() -> MedialMesh {
@@ -46,21 +47,7 @@ fn edge_counts(faces: &[[u32; 3]]) -> BTreeMap<[u32; 2], usize> {
 
 /// Number of boundary loops (components of the edges with one face).
 fn boundary_loops(n: usize, faces: &[[u32; 3]]) -> usize {
-    let mut sets = medialcad_mesh::union_find::UnionFind::new(n);
-    let boundary: Vec<[u32; 2]> = edge_counts(faces).into_iter().filter(|(_, c)| *c == 1).map(|(e, _)| e).collect();
-    let mut on = vec![false; n];
-    let mut loops = 0usize;
-    for [a, b] in boundary {
-        for v in [a, b] {
-            if !std::mem::replace(&mut on[v as usize], true) {
-                loops += 1;
-            }
-        }
-        if sets.union(a, b) {
-            loops -= 1;
-        }
-    }
-    loops
+    edge_components(n, edge_counts(faces).into_iter().filter(|(_, c)| *c == 1).map(|(e, _)| e))
 }
 
 #[test]

@@ -32,3 +32,22 @@ impl UnionFind {
         ra != rb
     }
 }
+
+/// Number of connected components of the graph spanned by `edges` over vertices `0..n`
+/// (vertices on no edge are not counted), e.g. the boundary loops of a mesh.
+pub fn edge_components(n: usize, edges: impl IntoIterator<Item = [u32; 2]>) -> usize {
+    let mut sets = UnionFind::new(n);
+    let mut on_edge = vec![false; n];
+    let mut count = 0usize;
+    for [a, b] in edges {
+        for v in [a, b] {
+            if !std::mem::replace(&mut on_edge[v as usize], true) {
+                count += 1;
+            }
+        }
+        if sets.union(a, b) {
+            count -= 1;
+        }
+    }
+    count
+}

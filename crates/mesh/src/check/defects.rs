@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use super::grid::overlapping_pairs;
 use super::intersect::triangle_intersection;
-use crate::union_find::UnionFind;
+use crate::union_find::edge_components;
 use super::{BoundaryReport, IntersectionExample, NonManifoldReport, SelfIntersectionReport};
 use crate::topology::{edge_faces, unique_edges};
 use crate::TriMesh;
@@ -22,15 +22,13 @@ pub(super) fn edge_defects(
         |[a, b]: [u32; 2]| 0.5 * (mesh.positions[a as usize] + mesh.positions[b as usize]);
     let mut boundary = BoundaryReport::default();
     let mut non_manifold = NonManifoldReport::default();
-    let mut loops = UnionFind::new(mesh.positions.len());
-    let mut boundary_vertices = Vec::new();
+    let mut boundary_edges = Vec::new();
     for e in unique_edges(&mesh.triangles) {
         let faces = faces_of.get(&e).map_or(&[][..], Vec::as_slice);
         if faces.len() == 1 {
             boundary.edges += 1;
             boundary.example.get_or_insert(midpoint(e));
-            loops.union(e[0], e[1]);
-            boundary_vertices.extend(e);
+            boundary_edges.push(e);
         } else if faces.len() > 2 {
             non_manifold.edges += 1;
             non_manifold.example.get_or_insert(midpoint(e));
@@ -39,13 +37,7 @@ pub(super) fn edge_defects(
                 .extend(faces.iter().map(|&f| face_body[f as usize] as usize));
         }
     }
-    let mut roots: Vec<u32> = boundary_vertices
-        .into_iter()
-        .map(|v| loops.find(v))
-        .collect();
-    roots.sort_unstable();
-    roots.dedup();
-    boundary.loops = roots.len();
+    boundary.loops = edge_components(mesh.positions.len(), boundary_edges);
     non_manifold.bodies.sort_unstable();
     non_manifold.bodies.dedup();
     (boundary, non_manifold)
