@@ -2,8 +2,9 @@
 //! geometry, their bodies are exact, and the union with a part is closed, manifold, has the
 //! inclusion-exclusion volume of analytic shapes and carries an FE run.
 
-use std::path::PathBuf;
+mod common;
 
+use common::{repo, BOX_STUDY};
 use glam::DVec3;
 use medialcad_explore::boundary::{boundary_regions, Surface};
 use medialcad_explore::kept::{kept_regions, KeptOptions};
@@ -17,10 +18,6 @@ use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::progress::NoProgress;
 use medialcad_mesh::TriMesh;
-
-fn repo() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-}
 
 /// Half-voxel distance, one-voxel thickness, as the study defaults for element size 1.
 const OPTIONS: KeptOptions = KeptOptions { min_fraction: 0.05, distance: 0.5, max_angle_deg: 30.0, thickness: 1.0, cell: 0.5 };
@@ -225,13 +222,7 @@ fn ge_bracket_bolt_holes_and_lugs_are_kept_cylinders() {
 fn bad_non_design_tables_are_rejected_on_load() {
     let dir = repo().join("target/nondesign-tests");
     std::fs::create_dir_all(&dir).expect("dir");
-    let base = r#"
-design_space = { box = { min = [0.0, 0.0, 0.0], max = [100.0, 10.0, 10.0] } }
-[proposal]
-file = "../../fe_models/cantilever_box.stl"
-[fe]
-model = "../../fe_models/cantilever_box.toml"
-"#;
+    let base = BOX_STUDY;
     let cases = [
         ("[non_design.auto]\nmin_fractoin = 0.1\n", "min_fractoin"),
         ("[non_design.auto]\nmin_fraction = 1.5\n", "min_fraction"),

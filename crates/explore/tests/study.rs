@@ -10,13 +10,7 @@ fn write_study(name: &str, text: &str) -> PathBuf {
     common::write_study(&common::repo().join("target").join("study-tests"), name, text)
 }
 
-const GOOD: &str = r#"
-design_space = { box = { min = [0.0, 0.0, 0.0], max = [100.0, 10.0, 10.0] } }
-[proposal]
-file = "../../fe_models/cantilever_box.stl"
-[fe]
-model = "../../fe_models/cantilever_box.toml"
-"#;
+const GOOD: &str = common::BOX_STUDY;
 
 #[test]
 fn good_study_loads_with_resolved_paths() {
