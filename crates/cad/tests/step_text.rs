@@ -140,6 +140,41 @@ fn plate_and_y_junction_step_topology() {
     }
 }
 
+/// The automatic reconstruction of a SimJEB bracket (tests/data/simjeb) at the CLI defaults:
+/// repair, remeshing, medial axis, cage, solid.
+fn simjeb_solid(design: &str) -> medialcad_solid::Solid {
+    use medialcad_mesh::check::{check_and_repair, RepairOptions};
+    use medialcad_mesh::progress::NoProgress;
+    use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+    let path = format!("{}/../../tests/data/simjeb/{design}.obj", env!("CARGO_MANIFEST_DIR"));
+    let raw = medialcad_mesh::io::read_tri_mesh(path).expect("read");
+    let (repaired, _) = check_and_repair(&raw, &RepairOptions::default()).expect("repair");
+    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
+    let medial = medialcad_medial::medial_axis(&remeshed, &Default::default(), &NoProgress)
+        .expect("medial")
+        .medial;
+    let cage = medialcad_cage::build_cage(&medial, &remeshed, &Default::default(), &NoProgress)
+        .expect("cage");
+    build_solid(&cage, &SolidOptions::default()).expect("solid")
+}
+
+#[test]
+fn simjeb_reconstructions_give_closed_step_shells() {
+    // These designs' cages had tube hub quads repeating or folding onto strip quads, which
+    // left control edges with four faces; the solid now removes such faces (with a message).
+    for design in ["30", "40", "440", "631"] {
+        let solid = simjeb_solid(design);
+        for repair in &solid.repairs {
+            eprintln!("{design}: {repair}");
+        }
+        let text = step_text(&solid.control, &StepOptions::default()).expect("step");
+        let (faces, edges, solids) = check_topology(&text);
+        eprintln!("{design}: {faces} faces, {edges} edges, {solids} solids");
+        let corners: usize = solid.control.faces.iter().map(Vec::len).sum();
+        assert_eq!(faces, corners, "{design}: one patch per corner after a pre-subdivision");
+    }
+}
+
 #[test]
 fn step_output_is_deterministic_and_atomic() {
     let solid = build_solid(&cages::y_cage(), &SolidOptions::default()).expect("solid");

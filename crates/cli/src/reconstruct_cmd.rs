@@ -93,15 +93,22 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
     }
     let surface = read_proposal(&args.input, &RepairOptions::default(), &RemeshOptions::default(), bars)?;
     let result = reconstruct(&surface, &options, bars)?;
+    for repair in &result.solid.repairs {
+        eprintln!("note: {repair}");
+    }
     bars.begin("write outputs", None);
     let summary = write_reconstruction(&args.output, &surface, &result, &options, bars.stage_times())?;
     bars.end();
     Ok(format!(
-        "reconstruct: {} -> {}: cage {} faces, solid {} control faces, V = {:.1} ({:.1} % of the proposal), Hausdorff {:.2} % of the diagonal, {} self-intersections, {:.1} s",
+        "reconstruct: {} -> {}: cage {} faces, solid {} control faces{}, V = {:.1} ({:.1} % of the proposal), Hausdorff {:.2} % of the diagonal, {} self-intersections, {:.1} s",
         args.input.display(),
         args.output.display(),
         summary.cage.faces,
         summary.control_faces,
+        match result.solid.repairs.len() {
+            0 => String::new(),
+            n => format!(" ({n} faulty cage faces removed)"),
+        },
         summary.volume,
         100.0 * summary.volume_ratio,
         100.0 * summary.hausdorff_fraction_of_diagonal,

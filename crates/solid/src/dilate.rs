@@ -1,6 +1,8 @@
 //! Dilation of a cage by its radii on both sides (paper section 3.4.2, Fig. 9): one offset vertex
 //! per wedge (see [`crate::wedge`]), a top and a bottom copy of every cage face, and rims.
 
+use std::collections::BTreeMap;
+
 use medialcad_cage::Cage;
 use medialcad_mesh::subdivide::Adjacency;
 use medialcad_mesh::PolyMesh;
@@ -8,16 +10,25 @@ use medialcad_mesh::PolyMesh;
 use crate::builder::Builder;
 use crate::offset::wedge_offset;
 use crate::options::Local;
+use crate::repair::repair_cage;
 use crate::rim::{add_rims, RimContext};
 use crate::wedge::{wedges, BOTTOM, TOP};
 use crate::{Solid, SolidError, SolidOptions};
 
 /// Thicken `cage` into a closed solid: every cage vertex is offset by its radius (times the
 /// group's dilation factor) against the face planes of each wedge around it, both sides of every
-/// face are kept with outward winding, and every boundary is closed by a rim.
+/// face are kept with outward winding, and every boundary is closed by a rim. Faces that cannot
+/// be dilated (degenerate, duplicated or folded onto a neighbour, see [`crate::CageRepair`]) are removed
+/// first and listed in [`Solid::repairs`]; a result that is still not a closed, consistently
+/// oriented manifold is an error naming the cage edge.
 pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidError> {
     validate(cage)?;
     options.validate(&cage.mesh.group_names)?;
+    let (cage, repairs) = repair_cage(cage);
+    if cage.mesh.faces.is_empty() {
+        return Err(SolidError::Empty);
+    }
+    let cage = &cage;
     let mesh = &cage.mesh;
     let group_name = |v: usize| {
         cage.vertex_group
@@ -35,7 +46,7 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         .map(|(r, l)| r * l.dilation)
         .collect();
     let adj = Adjacency::new(mesh);
-    let w = wedges(mesh, &adj)?;
+    let w = wedges(mesh, &adj);
     let mut out = Builder::default();
     for c in 0..w.len() {
         let v = w.vertex[c];
@@ -62,6 +73,7 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         max_factor: options.max_offset_factor,
     };
     add_rims(&cx, &mut out)?;
+    check_closed(&out, &cage.mesh)?;
     let has_groups = !mesh.face_group.is_empty();
     let vertex_group = if cage.vertex_group.is_empty() {
         Vec::new()
@@ -86,6 +98,41 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         cage_vertex: out.source,
         vertex_group,
         subdivision_levels: options.subdivision_levels,
+        repairs,
+    })
+}
+
+/// Every directed edge of the assembled control mesh once and its reverse once; otherwise an
+/// error naming the cage edge the offending control edge was offset from.
+fn check_closed(out: &Builder, cage: &PolyMesh) -> Result<(), SolidError> {
+    let mut directed: BTreeMap<(u32, u32), usize> = BTreeMap::new();
+    for face in &out.faces {
+        for k in 0..face.len() {
+            *directed
+                .entry((face[k], face[(k + 1) % face.len()]))
+                .or_default() += 1;
+        }
+    }
+    let bad = directed
+        .iter()
+        .find(|(&(a, b), &n)| n != 1 || directed.get(&(b, a)) != Some(&1));
+    let Some((&(a, b), _)) = bad else {
+        return Ok(());
+    };
+    let uses = |x: u32, y: u32| directed.get(&(x, y)).copied().unwrap_or(0);
+    let (ca, cb) = (out.source[a as usize], out.source[b as usize]);
+    let faces = cage
+        .faces
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| f.contains(&ca) && f.contains(&cb))
+        .map(|(f, _)| f.to_string())
+        .collect::<Vec<_>>();
+    Err(SolidError::NotManifold {
+        cage_edge: [ca as usize, cb as usize],
+        forward: uses(a, b),
+        backward: uses(b, a),
+        faces: faces.join(", "),
     })
 }
 
@@ -118,9 +165,6 @@ fn validate(cage: &Cage) -> Result<(), SolidError> {
         });
     }
     for (face, f) in cage.mesh.faces.iter().enumerate() {
-        if f.len() < 3 {
-            return Err(SolidError::DegenerateFace { face });
-        }
         if let Some(&v) = f.iter().find(|&&v| v as usize >= n) {
             return Err(SolidError::BadIndex {
                 face,

@@ -21,12 +21,6 @@ pub enum SolidError {
         /// Its radius.
         radius: f64,
     },
-    /// A face has zero area or fewer than three corners.
-    #[error("cage face {face} is degenerate (zero area or fewer than 3 corners)")]
-    DegenerateFace {
-        /// The cage face.
-        face: usize,
-    },
     /// A face refers to a vertex that does not exist.
     #[error("cage face {face} refers to vertex {vertex}, but the cage has {count} vertices")]
     BadIndex {
@@ -56,5 +50,18 @@ pub enum SolidError {
         vertex: usize,
         /// Why.
         reason: String,
+    },
+    /// The dilated control mesh is not a closed, consistently oriented manifold at the offset of
+    /// a cage edge (a cage configuration the wedges do not resolve).
+    #[error("the solid is not closed at the offset of cage edge ({}, {}) (cage faces {faces} there): one control edge is used {forward} times one way and {backward} times the other, instead of once each", cage_edge[0], cage_edge[1])]
+    NotManifold {
+        /// The cage edge (its two cage vertices).
+        cage_edge: [usize; 2],
+        /// Uses of the control edge in one direction.
+        forward: usize,
+        /// Uses in the other direction.
+        backward: usize,
+        /// The cage faces on the cage edge, comma separated.
+        faces: String,
     },
 }

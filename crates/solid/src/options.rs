@@ -89,7 +89,7 @@ impl SolidOptions {
                 "{what} must be finite and positive, got {x}"
             )))
         };
-        if self.rim_segments < 2 || self.rim_segments % 2 != 0 {
+        if self.rim_segments < 2 || !self.rim_segments.is_multiple_of(2) {
             return Err(crate::SolidError::InvalidOption(format!(
                 "rim_segments must be even and at least 2, got {}",
                 self.rim_segments

@@ -3,6 +3,8 @@
 use medialcad_mesh::subdivide::limit_surface;
 use medialcad_mesh::PolyMesh;
 
+use crate::CageRepair;
+
 /// A dilated cage (paper section 3.4.2): `control` is a closed, outward-oriented control mesh
 /// (quads where the cage has quads) with the cage's face groups; `cage_vertex[v]` is the cage
 /// vertex control vertex `v` was offset from, `radius[v]` that vertex's effective radius (after
@@ -20,6 +22,8 @@ pub struct Solid {
     pub vertex_group: Vec<u32>,
     /// Catmull-Clark level of [`Solid::limit_surface`].
     pub subdivision_levels: u32,
+    /// Cage faces removed before dilation because they could not be dilated.
+    pub repairs: Vec<CageRepair>,
 }
 
 impl Solid {

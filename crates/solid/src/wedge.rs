@@ -7,8 +7,6 @@ use glam::DVec3;
 use medialcad_mesh::subdivide::Adjacency;
 use medialcad_mesh::PolyMesh;
 
-use crate::SolidError;
-
 /// Face side: `TOP` is the side the face's right-hand normal points to.
 pub(crate) const TOP: usize = 0;
 pub(crate) const BOTTOM: usize = 1;
@@ -55,14 +53,14 @@ pub(crate) fn polygon_normal(positions: &[DVec3], face: &[u32]) -> Option<DVec3>
 }
 
 /// The wedges of `mesh` with adjacency `adj`.
-pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Result<Wedges, SolidError> {
+/// Zero-area faces have been removed before (`crate::repair`); one would get a zero normal.
+pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Wedges {
     let p = &mesh.positions;
-    let face_normal = mesh
+    let face_normal: Vec<DVec3> = mesh
         .faces
         .iter()
-        .enumerate()
-        .map(|(f, face)| polygon_normal(p, face).ok_or(SolidError::DegenerateFace { face: f }))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|face| polygon_normal(p, face).unwrap_or(DVec3::ZERO))
+        .collect();
     let mut corner_base = Vec::with_capacity(mesh.faces.len());
     let mut corners = 0;
     for face in &mesh.faces {
@@ -85,7 +83,8 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Result<Wedges, SolidEr
         if let &[f0, f1] = &faces[..] {
             // A manifold edge joins the sides by orientation alone, which stays right where the
             // two faces fold onto each other and the angles below cannot tell the sides apart.
-            let flip = runs_from(&mesh.faces[f0 as usize], a, b) == runs_from(&mesh.faces[f1 as usize], a, b);
+            let flip = runs_from(&mesh.faces[f0 as usize], a, b)
+                == runs_from(&mesh.faces[f1 as usize], a, b);
             for v in [a, b] {
                 for side in [TOP, BOTTOM] {
                     let other = if flip { 1 - side } else { side };
@@ -155,13 +154,13 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Result<Wedges, SolidEr
             }
         }
     }
-    Ok(Wedges {
+    Wedges {
         corner_base,
         class_of,
         vertex,
         normals,
         face_normal,
-    })
+    }
 }
 
 /// Whether `face` has `b` right after `a` in its winding.
