@@ -36,6 +36,7 @@ fn strip() -> Cage {
         mesh,
         radii: vec![0.2; n],
         vertex_group: vec![0; n],
+        ..Cage::default()
     }
 }
 
