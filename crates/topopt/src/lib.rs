@@ -8,6 +8,7 @@ pub mod grid;
 pub mod hex8;
 pub mod multigrid;
 pub mod oc;
+pub mod ordering;
 pub mod output;
 pub mod run;
 pub mod setup;

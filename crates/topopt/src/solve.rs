@@ -1,9 +1,15 @@
 //! K(x) u = f for all load cases on the grid: the reduced stiffness is assembled for the element
-//! moduli, then either factorized by the fem crate's sparse Cholesky (faer) or solved by CG
-//! on all load cases in lockstep, preconditioned with the geometric multigrid V-cycle and warm
-//! started from the previous displacements.
+//! moduli, then either factorized by the fem crate's sparse Cholesky (faer; the pattern, its
+//! nested-dissection analysis and the factor storage are kept from one SIMP iteration to the
+//! next, only the values are refactorized) or solved by CG on all load cases in lockstep,
+//! preconditioned with the geometric multigrid V-cycle and warm started from the previous
+//! displacements.
 
-use medialcad_fem::solve::cholesky::CholeskyFactor;
+use std::sync::Mutex;
+
+use faer::Par;
+use medialcad_fem::solve::cholesky::{CholeskyAnalysis, CholeskyFactor};
+use medialcad_fem::solve::csr::CsrMatrix;
 use medialcad_fem::solve::pcg::PcgOptions;
 
 use crate::block::block_pcg;
@@ -30,12 +36,45 @@ pub enum SolverKind {
     Mgcg,
 }
 
-/// The solver of one grid problem: free-dof numbering, pattern and (for MGCG) the transfers.
+/// The solver of one grid problem: free-dof numbering, pattern and the method's state.
 pub struct LinearSolver {
     system: ReducedStiffness,
-    hierarchy: Option<GridHierarchy>,
+    method: Method,
     smoother_degree: usize,
     pcg: PcgOptions,
+}
+
+/// Direct (the kept matrix and factor) or MGCG (the multigrid transfers).
+enum Method {
+    Direct(Box<Mutex<Direct>>),
+    Multigrid(GridHierarchy),
+}
+
+/// The reduced stiffness of the last direct solve, its analysis until the first factorization,
+/// then its factor.
+struct Direct {
+    matrix: CsrMatrix,
+    analysis: Option<CholeskyAnalysis>,
+    factor: Option<CholeskyFactor>,
+}
+
+impl Direct {
+    /// Assembles K for `moduli` into the kept matrix and factorizes it sequentially (faster than
+    /// faer's parallel supernodal factorization on these grids, measured on 2 cores).
+    fn factorize(
+        &mut self,
+        system: &ReducedStiffness,
+        ke: &Hex8Stiffness,
+        moduli: &[f64],
+    ) -> Result<&CholeskyFactor, TopoptError> {
+        system.assemble_into(ke, moduli, &mut self.matrix.values);
+        if let Some(analysis) = self.analysis.take() {
+            self.factor = Some(analysis.factorize_with(&self.matrix, Par::Seq)?);
+        } else if let Some(factor) = self.factor.as_mut() {
+            factor.refactorize(&self.matrix, Par::Seq)?;
+        }
+        self.factor.as_ref().ok_or_else(|| TopoptError::Study("the first Cholesky factorization failed".into()))
+    }
 }
 
 impl LinearSolver {
@@ -54,13 +93,21 @@ impl LinearSolver {
             SolverKind::Auto if system.n_free() <= AUTO_DIRECT_MAX_UNKNOWNS => None,
             SolverKind::Auto => Some(GridHierarchy::new(&grid, fixed, options)).filter(|h| h.levels() > 1),
         };
+        let method = match hierarchy {
+            Some(hierarchy) => Method::Multigrid(hierarchy),
+            None => {
+                let matrix = system.pattern();
+                let analysis = CholeskyAnalysis::with_ordering(&matrix, &system.nested_dissection_order())?;
+                Method::Direct(Box::new(Mutex::new(Direct { matrix, analysis: Some(analysis), factor: None })))
+            }
+        };
         let pcg = PcgOptions { tolerance: options.cg_tolerance, max_iterations: options.cg_max_iterations };
-        Ok(LinearSolver { system, hierarchy, smoother_degree: options.smoother_degree, pcg })
+        Ok(LinearSolver { system, method, smoother_degree: options.smoother_degree, pcg })
     }
 
     /// Whether multigrid-preconditioned CG is used.
     pub fn is_iterative(&self) -> bool {
-        self.hierarchy.is_some()
+        matches!(self.method, Method::Multigrid(_))
     }
 
     /// Full-length displacements (zero at fixed dofs), one per full-length load vector, and
@@ -85,17 +132,18 @@ impl LinearSolver {
         start: &[Vec<f64>],
         tolerance: f64,
     ) -> Result<(Vec<Vec<f64>>, Vec<usize>), TopoptError> {
-        let k = self.system.assemble(ke, moduli);
-        match &self.hierarchy {
-            None => {
-                let factor = CholeskyFactor::new(&k)?;
+        match &self.method {
+            Method::Direct(direct) => {
+                let mut direct = direct.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+                let factor = direct.factorize(&self.system, ke, moduli)?;
                 let mut rhs: Vec<f64> = loads.iter().flat_map(|f| self.system.restrict(f)).collect();
-                factor.solve_in_place(&mut rhs);
+                factor.try_solve_in_place(&mut rhs)?;
                 let n = self.system.n_free().max(1);
                 let u = rhs.chunks(n).take(loads.len()).map(|u| self.system.expand(u)).collect();
                 Ok((u, vec![0; loads.len()]))
             }
-            Some(hierarchy) => {
+            Method::Multigrid(hierarchy) => {
+                let k = self.system.assemble(ke, moduli);
                 let mg = Multigrid::new(hierarchy, &k, self.smoother_degree)?;
                 let n = self.system.n_free();
                 let m = loads.len();

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 
 use crate::grid::Grid;
 use crate::hex8::{Hex8Stiffness, CORNERS};
+use crate::ordering::nested_dissection_rows;
 use crate::TopoptError;
 
 /// Nodes handled per rayon task.
@@ -72,32 +73,60 @@ impl ReducedStiffness {
         self.dof_of_row.len()
     }
 
-    /// The reduced matrix for element moduli `moduli` (one per element, E_e).
-    pub fn assemble(&self, ke: &Hex8Stiffness, moduli: &[f64]) -> CsrMatrix {
-        let grid = &self.grid;
-        let n_nodes = grid.n_nodes();
-        let chunks: Vec<Vec<f64>> = (0..n_nodes.div_ceil(NODES_PER_TASK))
-            .into_par_iter()
-            .map(|t| {
-                let mut out = Vec::new();
-                for n in t * NODES_PER_TASK..((t + 1) * NODES_PER_TASK).min(n_nodes) {
-                    self.node_rows(ke, moduli, n, &mut out);
-                }
-                out
-            })
-            .collect();
+    /// The free rows in nested-dissection order (see [`crate::ordering`]), for the Cholesky
+    /// analysis.
+    pub fn nested_dissection_order(&self) -> Vec<u32> {
+        nested_dissection_rows(&self.grid, &self.row_of_dof)
+    }
+
+    /// The reduced matrix's pattern with zero values.
+    pub fn pattern(&self) -> CsrMatrix {
         let n = self.n_free();
         CsrMatrix {
             n_rows: n,
             n_cols: n,
             row_ptr: self.row_ptr.clone(),
             col_idx: self.col_idx.clone(),
-            values: chunks.concat(),
+            values: vec![0.0; self.col_idx.len()],
         }
     }
 
-    /// Appends the values of node `n`'s free rows (in pattern order) to `out`.
-    fn node_rows(&self, ke: &Hex8Stiffness, moduli: &[f64], n: usize, out: &mut Vec<f64>) {
+    /// The reduced matrix for element moduli `moduli` (one per element, E_e).
+    pub fn assemble(&self, ke: &Hex8Stiffness, moduli: &[f64]) -> CsrMatrix {
+        let mut k = self.pattern();
+        self.assemble_into(ke, moduli, &mut k.values);
+        k
+    }
+
+    /// Overwrites `values` (the matrix of [`ReducedStiffness::assemble`], same pattern) with the
+    /// stiffness for `moduli`, in place: node rows in parallel, each task writing its own slice.
+    pub fn assemble_into(&self, ke: &Hex8Stiffness, moduli: &[f64], values: &mut [f64]) {
+        let n_nodes = self.grid.n_nodes();
+        let mut tasks = Vec::with_capacity(n_nodes.div_ceil(NODES_PER_TASK));
+        let mut rest = values;
+        for t in 0..n_nodes.div_ceil(NODES_PER_TASK) {
+            let end = self.value_offset(((t + 1) * NODES_PER_TASK).min(n_nodes)) - self.value_offset(t * NODES_PER_TASK);
+            let (chunk, tail) = rest.split_at_mut(end);
+            tasks.push((t, chunk));
+            rest = tail;
+        }
+        tasks.into_par_iter().for_each(|(t, chunk)| {
+            let mut at = 0;
+            for n in t * NODES_PER_TASK..((t + 1) * NODES_PER_TASK).min(n_nodes) {
+                at += self.node_rows(ke, moduli, n, &mut chunk[at..]);
+            }
+        });
+    }
+
+    /// Index of the first value of node `n`'s rows (all values for `n` = the node count).
+    fn value_offset(&self, n: usize) -> usize {
+        let row = self.dof_of_row.partition_point(|&d| (d as usize) < 3 * n);
+        self.row_ptr[row] as usize
+    }
+
+    /// Writes the values of node `n`'s free rows (in pattern order) to the start of `out` and
+    /// returns their number.
+    fn node_rows(&self, ke: &Hex8Stiffness, moduli: &[f64], n: usize, out: &mut [f64]) -> usize {
         let grid = &self.grid;
         let [ix, iy, iz] = grid.node_coords(n);
         // acc[slot][i][j]: coupling of component i of n with component j of neighbour `slot`.
@@ -119,13 +148,19 @@ impl ReducedStiffness {
                 }
             }
         }
-        let columns: Vec<(usize, usize)> = neighbours(grid, n)
+        let columns: Vec<usize> = neighbours(grid, n)
             .flat_map(|(m, slot)| (0..3).map(move |j| (3 * m + j, slot * 3 + j)))
             .filter(|&(d, _)| self.row_of_dof[d] != FIXED)
+            .map(|(_, sj)| sj)
             .collect();
+        let mut at = 0;
         for i in (0..3).filter(|&i| self.row_of_dof[3 * n + i] != FIXED) {
-            out.extend(columns.iter().map(|&(_, sj)| acc[sj / 3][i][sj % 3]));
+            for (o, &sj) in out[at..].iter_mut().zip(&columns) {
+                *o = acc[sj / 3][i][sj % 3];
+            }
+            at += columns.len();
         }
+        at
     }
 
     /// The free-dof part of a full-length vector.

@@ -4,7 +4,8 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky};
+use faer::perm::PermRef;
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
 use faer::sparse::FaerError;
 use faer::{Conj, MatMut, Par, Side};
 
@@ -35,16 +36,35 @@ fn out_of_memory(what: &str) -> FemError {
 pub struct CholeskyAnalysis(SymbolicCholesky<u32>);
 
 impl CholeskyAnalysis {
-    /// Analyses the pattern of the lower triangle of the symmetric matrix `a` (cheap).
+    /// Analyses the pattern of the lower triangle of the symmetric matrix `a` (cheap), ordered
+    /// by approximate minimum degree.
     pub fn new(a: &CsrMatrix) -> Result<CholeskyAnalysis, FemError> {
-        factorize_symbolic_cholesky(
-            a.as_faer_symmetric().symbolic(),
-            Side::Lower,
-            Default::default(),
-            Default::default(),
-        )
-        .map(CholeskyAnalysis)
-        .map_err(|e| analysis_error(e, a.n_rows))
+        Self::analyse(a, SymmetricOrdering::Amd)
+    }
+
+    /// [`CholeskyAnalysis::new`] with the caller's fill-reducing order (e.g. a geometric nested
+    /// dissection, George 1973): row `order[i]` of `a` is eliminated i-th; an order that is not
+    /// a permutation of the rows is an error.
+    pub fn with_ordering(a: &CsrMatrix, order: &[u32]) -> Result<CholeskyAnalysis, FemError> {
+        let n = a.n_rows;
+        let mut inverse = vec![u32::MAX; n];
+        for (i, &row) in order.iter().enumerate() {
+            match inverse.get_mut(row as usize) {
+                Some(slot) if *slot == u32::MAX => *slot = i as u32,
+                _ => return Err(FemError::Model(format!("Cholesky ordering: row {row} is out of range or repeated"))),
+            }
+        }
+        if order.len() != n {
+            return Err(FemError::Model(format!("Cholesky ordering of {} rows for {n} rows", order.len())));
+        }
+        Self::analyse(a, SymmetricOrdering::Custom(PermRef::new_checked(order, &inverse, n)))
+    }
+
+    /// The symbolic analysis under `ordering`.
+    fn analyse(a: &CsrMatrix, ordering: SymmetricOrdering<'_, u32>) -> Result<CholeskyAnalysis, FemError> {
+        factorize_symbolic_cholesky(a.as_faer_symmetric().symbolic(), Side::Lower, ordering, Default::default())
+            .map(CholeskyAnalysis)
+            .map_err(|e| analysis_error(e, a.n_rows))
     }
 
     /// Number of stored factor values (faer's `len_val`), i.e. the factor takes 8 bytes each.
@@ -55,28 +75,17 @@ impl CholeskyAnalysis {
     /// Numeric factorization of `a` (same pattern as analysed); a non-positive pivot, i.e. a
     /// singular or indefinite matrix, gives `FemError::Singular`.
     pub fn factorize(self, a: &CsrMatrix) -> Result<CholeskyFactor, FemError> {
-        let par = Par::rayon(0);
+        self.factorize_with(a, Par::rayon(0))
+    }
+
+    /// [`CholeskyAnalysis::factorize`] with faer's parallelism `par`.
+    pub fn factorize_with(self, a: &CsrMatrix, par: Par) -> Result<CholeskyFactor, FemError> {
         let mut values = Vec::new();
         values.try_reserve_exact(self.0.len_val()).map_err(|_| out_of_memory("factor"))?;
         values.resize(self.0.len_val(), 0.0);
-        let req = self.0.factorize_numeric_llt_scratch::<f64>(par, Default::default());
-        let mut mem = MemBuffer::try_new(req).map_err(|_| out_of_memory("workspace"))?;
-        let result = self.0.factorize_numeric_llt::<f64>(
-            &mut values,
-            a.as_faer_symmetric(),
-            Side::Lower,
-            LltRegularization::default(),
-            par,
-            MemStack::new(&mut mem),
-            Default::default(),
-        );
-        match result {
-            Ok(_) => Ok(CholeskyFactor { symbolic: self.0, values }),
-            Err(e) => Err(FemError::Singular(format!(
-                "Cholesky found a non-positive pivot ({e:?}): the model is not fixed against all \
-                 rigid-body motions (a part without fixtures?) or has elements without stiffness"
-            ))),
-        }
+        let mut factor = CholeskyFactor { symbolic: self.0, values };
+        factor.refactorize(a, par)?;
+        Ok(factor)
     }
 }
 
@@ -90,6 +99,38 @@ impl CholeskyFactor {
     /// Analysis and factorization in one step.
     pub fn new(a: &CsrMatrix) -> Result<CholeskyFactor, FemError> {
         CholeskyAnalysis::new(a)?.factorize(a)
+    }
+
+    /// Numeric factorization of `a`, whose pattern must be the analysed one, into this factor's
+    /// storage (the symbolic analysis is reused, nothing is reallocated but the workspace), with
+    /// faer's parallelism `par` (`Par::Seq` is faster on small factors of a busy machine); a
+    /// non-positive pivot gives `FemError::Singular` and leaves the factor unusable.
+    pub fn refactorize(&mut self, a: &CsrMatrix, par: Par) -> Result<(), FemError> {
+        if a.n_rows != self.symbolic.nrows() || a.n_cols != a.n_rows {
+            return Err(FemError::Model(format!(
+                "Cholesky refactorization of a {} x {} matrix with a factor of {} rows",
+                a.n_rows,
+                a.n_cols,
+                self.symbolic.nrows()
+            )));
+        }
+        let req = self.symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default());
+        let mut mem = MemBuffer::try_new(req).map_err(|_| out_of_memory("workspace"))?;
+        let result = self.symbolic.factorize_numeric_llt::<f64>(
+            &mut self.values,
+            a.as_faer_symmetric(),
+            Side::Lower,
+            LltRegularization::default(),
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        );
+        result.map(|_| ()).map_err(|e| {
+            FemError::Singular(format!(
+                "Cholesky found a non-positive pivot ({e:?}): the model is not fixed against all \
+                 rigid-body motions (a part without fixtures?) or has elements without stiffness"
+            ))
+        })
     }
 
     /// Workspace of `solve_with` for `k` right-hand sides.
