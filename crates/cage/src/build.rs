@@ -5,6 +5,12 @@
 //! the whole non-manifold sheet mesh ([`crate::qmat_cage`]); add tube strips for the curve-like
 //! rest ([`crate::tubes`]) and map the radii (section 3.4.2, [`crate::radii`]).
 //!
+//! A 2.5D proposal (a thin slab, [`crate::slab`]) takes neither: its cage is the sheet path's
+//! mesh of the slab's mid-surface. On the top3d cantilever that is one sheet with every member
+//! (reconstruction 100.6 % of the proposal's volume, no self-intersection), where both medial
+//! paths lose members at the nodes: the medial surface there switches between strips across the
+//! slab, the mid-plane and flange pairs.
+//!
 //! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
 //! the face budget, the one whose swept balls are closer to the surface (two-sided
 //! [`cage_hausdorff`]); the sheet path wins ties and is taken when there is no surface to measure
@@ -13,8 +19,9 @@
 //! that reproduces the proposal better than keeping the Q-MAT optimal radii (swept-ball
 //! Hausdorff 2.22 / 5.38 % of the diagonal against 2.36 / 5.59 %, balls to proposal / proposal
 //! to balls). Measured (`cargo run --release -p medialcad-cage --example cage_report`,
-//! `reports/cage_acceptance.csv`): the Q-MAT path is taken on the top3d cantilever (the sheet
-//! path's 353 faces exceed its budget of 259), the sheet path on SimJEB 30, 40 and 252, where the
+//! `reports/cage_acceptance.csv`): the Q-MAT path was taken on the top3d cantilever before it
+//! became a slab (the sheet path's 353 faces exceed its budget of 259), the sheet path on SimJEB
+//! 30, 40 and 252, where the
 //! Q-MAT collapse stops above the budget (noise topology at the junctions). The analytic plate,
 //! Y and frame tests pass with the chosen cages.
 
@@ -26,6 +33,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::extract_curves;
 use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
+use crate::slab::{mid_surface, SlabOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
@@ -34,6 +42,7 @@ use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
 use crate::sheets::segment_sheets;
 use crate::tubes::{least_variance_direction, skeleton, strips};
+use crate::types::RimHint;
 use crate::{Cage, CageError};
 
 /// How large the cage is.
@@ -51,6 +60,12 @@ pub enum CageSize {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CageOptions {
     pub prune: PruneOptions,
+    /// Detection and mid-surface of 2.5D (slab) proposals (see [`crate::slab`]).
+    pub slab: SlabOptions,
+    /// Reach (radii) of the rectangular rims of a slab cage, whose rims lie on the proposal's
+    /// outline: the rim makes up for the subdivision surface shrinking inside its control
+    /// mesh. On the top3d cantilever 0.05 gives 91.7 % and 0.2 gives 109.4 % of its volume.
+    pub slab_rim_reach: f64,
     pub size: CageSize,
     pub radius: RadiusOptions,
     /// Sheets smaller than this times `(2 r)^2` are noise and dropped (see [`segment_sheets`]).
@@ -95,6 +110,8 @@ impl Default for CageOptions {
     fn default() -> Self {
         Self {
             prune: PruneOptions::default(),
+            slab: SlabOptions::default(),
+            slab_rim_reach: 0.125,
             size: CageSize::Auto,
             radius: RadiusOptions::default(),
             min_sheet_area: 2.0,
@@ -125,6 +142,9 @@ impl Default for CageOptions {
 pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) -> Result<Cage, CageError> {
     if medial.is_empty() {
         return Err(CageError::EmptyMedial);
+    }
+    if let Some(cage) = slab_cage(surface, options, progress)? {
+        return Ok(cage);
     }
     progress.begin("prune and segment", None);
     let pruned = prune_medial(medial, &options.prune);
@@ -160,6 +180,27 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
     }
     choose(cages, surface, budget, progress)
+}
+
+/// The sheet-path cage of the mid-surface of a slab-shaped `surface` ([`crate::slab`]), its
+/// radii half the material thickness and its rims flat ([`RimHint`]), or `None` when the
+/// surface is no slab or its mid-surface cannot be meshed.
+fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) -> Result<Option<Cage>, CageError> {
+    let Some(mid) = mid_surface(surface, &options.slab) else {
+        return Ok(None);
+    };
+    let segmentation = segment_sheets(&mid, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
+    let curves = extract_curves(&mid, &segmentation, options.junction_reach);
+    let (path, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), options, progress)?;
+    if path.mesh.faces.is_empty() {
+        return Ok(None);
+    }
+    let (mut mesh, mut groups) = (path.mesh, path.groups);
+    remove_doublets(&mut mesh, &mut groups);
+    let mut cage = map_radii(mesh, groups, &mid, &options.radius)?;
+    let hint = RimHint { rectangular: true, reach: options.slab_rim_reach };
+    cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
+    Ok(Some(cage))
 }
 
 /// The cage of the module docs' criterion among `cages` (the sheet path's first).

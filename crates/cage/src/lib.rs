@@ -19,6 +19,7 @@ pub mod curves;
 pub mod doublets;
 pub mod error;
 pub mod polyline;
+pub mod slab;
 pub mod prune;
 pub mod qmat;
 mod qmat_cage;

@@ -49,5 +49,5 @@ fn split_cage(simple: MedialMesh, polygons: SheetPolygons) -> Cage {
         face_group: polygons.polygon_sheet,
     };
     let vertex_group = vertex_groups_from_faces(&mesh);
-    refine(&Cage { radii: simple.radii, mesh, vertex_group })
+    refine(&Cage { radii: simple.radii, mesh, vertex_group, ..Cage::default() })
 }

@@ -77,7 +77,7 @@ pub fn smooth_radii(radii: &mut [f64], neighbours: &[Vec<u32>], iterations: usiz
 pub fn map_radii(mesh: PolyMesh, vertex_group: Vec<u32>, medial: &MedialMesh, options: &RadiusOptions) -> Result<Cage, CageError> {
     validate_cage_mesh(&mesh, "the cage")?;
     let radii = vec![0.0; mesh.positions.len()];
-    let mut cage = Cage { mesh, radii, vertex_group };
+    let mut cage = Cage { mesh, radii, vertex_group, ..Cage::default() };
     for _ in 0..options.subdivide_before {
         cage = refine(&cage);
     }

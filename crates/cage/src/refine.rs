@@ -56,5 +56,6 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         mesh: medialcad_mesh::PolyMesh { positions, faces, group_names: mesh.group_names.clone(), face_group },
         radii,
         vertex_group,
+        rim_hints: cage.rim_hints.clone(),
     }
 }

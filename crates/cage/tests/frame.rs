@@ -1,9 +1,11 @@
-//! The analytic truss (6 x 6 square bars, inscribed radius 3): its pruned medial surface is
-//! curve-like, so the cage is made of tube strips, one per bar, joined by hubs at the nodes.
+//! The analytic truss (6 x 6 square bars, inscribed radius 3), a planar frame: by default a slab
+//! whose cage is its mid-plane; with the slab path off, its pruned medial surface is curve-like,
+//! so the cage is made of tube strips, one per bar, joined by hubs at the nodes.
 
 mod common;
 
 use medialcad_cage::topology::polygon_edge_faces;
+use medialcad_cage::slab::SlabOptions;
 use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, CageOptions, HausdorffOptions};
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::progress::NoProgress;
@@ -30,7 +32,8 @@ fn face_components(faces: &[Vec<u32>]) -> usize {
 #[test]
 fn frame_cage_is_joined_strips_inside_the_bars() {
     let (surface, medial) = common::medial_of("frame");
-    let cage = build_cage(&medial, &surface, &CageOptions::default(), &NoProgress).expect("cage");
+    let options = CageOptions { slab: SlabOptions { max_aspect: 0.0, ..SlabOptions::default() }, ..CageOptions::default() };
+    let cage = build_cage(&medial, &surface, &options, &NoProgress).expect("cage");
     let stats = cage_stats(&cage);
     assert!(stats.non_quad_faces.is_empty(), "non-quads {:?}", stats.non_quad_faces);
     assert!(cage.mesh.group_names.iter().all(|g| g.starts_with("tube")), "{:?}", cage.mesh.group_names);
@@ -43,4 +46,24 @@ fn frame_cage_is_joined_strips_inside_the_bars() {
     // more from the swept balls; a bar width (6 mm) bounds the error of joined strips.
     let d = cage_hausdorff(&cage, &surface, &HausdorffOptions::default()).expect("metric");
     assert!(d.max < 6.0, "swept balls {} mm from the truss", d.max);
+}
+
+#[test]
+fn frame_is_a_slab_whose_cage_is_the_mid_plane_with_half_the_bar_depth() {
+    let (surface, medial) = common::medial_of("frame");
+    let cage = build_cage(&medial, &surface, &CageOptions::default(), &NoProgress).expect("cage");
+    assert!(cage_stats(&cage).non_quad_faces.is_empty());
+    assert_eq!(cage.mesh.group_names, ["sheet0"], "one mid-plane sheet");
+    assert_eq!(face_components(&cage.mesh.faces), 1, "every bar in one sheet");
+    assert!(cage.rim_hints.contains_key("sheet0"), "flat rims at the outline");
+    let (lo, hi) = surface.bbox().expect("bbox");
+    let thin = (0..3).min_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b]))).unwrap();
+    let mid = 0.5 * (lo[thin] + hi[thin]);
+    let inside = TriangleBvh::new(&surface);
+    for (p, r) in cage.mesh.positions.iter().zip(&cage.radii) {
+        assert!((p[thin] - mid).abs() < 1e-9, "cage vertex {p} off the mid-plane");
+        // The square bars are 6 deep everywhere, so every ray through them has 6 mm of material.
+        assert!((r - 3.0).abs() < 0.09, "radius {r} at {p}");
+        assert!(inside.contains(*p) || inside.closest_point(*p).is_some_and(|h| h.distance_squared.sqrt() < 1.0), "cage vertex {p} off the truss");
+    }
 }

@@ -14,7 +14,7 @@ fn unit_cage() -> Cage {
         group_names: vec!["sheet0".into()],
         face_group: vec![0],
     };
-    Cage { mesh, radii: vec![1.0; 4], vertex_group: vec![0; 4] }
+    Cage { mesh, radii: vec![1.0; 4], vertex_group: vec![0; 4], ..Cage::default() }
 }
 
 fn slab_box() -> TriMesh {

@@ -37,7 +37,7 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
             .map(String::as_str)
     };
     let local: Vec<Local> = (0..mesh.positions.len())
-        .map(|v| options.local(group_name(v)))
+        .map(|v| options.local(group_name(v), group_name(v).and_then(|n| cage.rim_hints.get(n))))
         .collect();
     let radius: Vec<f64> = cage
         .radii

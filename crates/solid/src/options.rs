@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use medialcad_cage::types::RimHint;
 use serde::{Deserialize, Serialize};
 
 /// Cross-section of the rim that closes a cage boundary (paper section 3.4.2, Fig. 9).
@@ -72,12 +73,14 @@ pub(crate) struct Local {
 }
 
 impl SolidOptions {
-    /// The settings of group `name` (`None`: no group), falling back to the global ones.
-    pub(crate) fn local(&self, name: Option<&str>) -> Local {
+    /// The settings of group `name` (`None`: no group): its own, else the cage stage's rim
+    /// `hint` for it, else the global ones.
+    pub(crate) fn local(&self, name: Option<&str>, hint: Option<&RimHint>) -> Local {
         let g = name.and_then(|n| self.groups.get(n));
+        let hint_shape = hint.map(|h| if h.rectangular { RimShape::Rectangle } else { RimShape::Semicircle });
         Local {
-            rim_shape: g.and_then(|g| g.rim_shape).unwrap_or(self.rim_shape),
-            rim_scale: g.and_then(|g| g.rim_scale).unwrap_or(self.rim_scale),
+            rim_shape: g.and_then(|g| g.rim_shape).or(hint_shape).unwrap_or(self.rim_shape),
+            rim_scale: g.and_then(|g| g.rim_scale).or(hint.map(|h| h.reach)).unwrap_or(self.rim_scale),
             dilation: g.and_then(|g| g.dilation).unwrap_or(self.dilation),
         }
     }

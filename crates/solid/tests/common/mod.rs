@@ -86,6 +86,7 @@ pub fn plate_cage() -> Cage {
         mesh,
         radii,
         vertex_group,
+        ..Cage::default()
     }
 }
 
@@ -134,6 +135,7 @@ pub fn y_cage() -> Cage {
         mesh,
         radii,
         vertex_group,
+        ..Cage::default()
     }
 }
 
@@ -211,5 +213,6 @@ pub fn u_cage(arm_radius: f64) -> Cage {
         mesh,
         radii,
         vertex_group,
+        ..Cage::default()
     }
 }
