@@ -1,14 +1,18 @@
 //! The SIMP loop of top3d (Liu & Tovar 2014; Andreassen et al. 2011): modified SIMP moduli
 //! E = Emin + xPhys^p (E0 - Emin), weighted compliance of the load cases and its adjoint
-//! sensitivities, density or sensitivity filtering, OC update, stop at max |x_new - x| < tolx.
+//! sensitivities, density or sensitivity filtering, optional Heaviside projection with beta
+//! continuation (Wang, Lazarov & Sigmund 2011), OC or MMA (Svanberg 1987) update, stop at
+//! max |x_new - x| < tolx (once beta has reached its maximum).
 
 use rayon::prelude::*;
 
 use crate::filter::DensityFilter;
 use crate::grid::Grid;
 use crate::hex8::Hex8Stiffness;
-use crate::oc::oc_update;
+use crate::mma::{Mma, MmaOptions, MmaPoint};
 use crate::multigrid::MultigridOptions;
+use crate::oc::oc_update;
+use crate::projection::Projection;
 use crate::solve::{LinearSolver, SolverKind};
 use crate::TopoptError;
 
@@ -36,6 +40,18 @@ pub enum FilterKind {
     Sensitivity,
 }
 
+/// Design update scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UpdateKind {
+    /// Optimality criteria with bisection on the volume (top3d).
+    #[default]
+    Oc,
+    /// Method of Moving Asymptotes (Svanberg 1987), objective scaled by the first compliance,
+    /// constraint V / V* - 1 <= 0.
+    Mma,
+}
+
 /// SIMP and OC parameters (top3d's defaults).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimpOptions {
@@ -50,13 +66,16 @@ pub struct SimpOptions {
     pub move_limit: f64,
     pub tolx: f64,
     pub maxloop: usize,
+    pub update: UpdateKind,
+    /// Heaviside projection of the filtered densities (density filter only), or none.
+    pub projection: Option<Projection>,
     pub solver: SolverKind,
     pub multigrid: MultigridOptions,
 }
 
 impl Default for SimpOptions {
     /// top3d: E0 = 1, Emin = 1e-9, nu = 0.3, p = 3, volfrac 0.3, rmin 1.5, move 0.2, tolx 0.01,
-    /// 200 iterations; automatic choice of the linear solver.
+    /// 200 iterations, OC, no projection; automatic choice of the linear solver.
     fn default() -> Self {
         SimpOptions {
             youngs_modulus: 1.0,
@@ -69,6 +88,8 @@ impl Default for SimpOptions {
             move_limit: 0.2,
             tolx: 0.01,
             maxloop: 200,
+            update: UpdateKind::Oc,
+            projection: None,
             solver: SolverKind::Auto,
             multigrid: MultigridOptions::default(),
         }
@@ -132,12 +153,21 @@ struct Simp<'a> {
 }
 
 impl Simp<'_> {
-    /// Physical densities of the design x: filtered, then the passive elements set.
-    fn physical(&self, x: &[f64]) -> Vec<f64> {
-        let mut phys = match self.options.filter {
+    /// Filtered densities of the design x (x itself for the sensitivity filter).
+    fn filtered(&self, x: &[f64]) -> Vec<f64> {
+        match self.options.filter {
             FilterKind::Density => self.filter.densities_where(x, Some(&self.design)),
             FilterKind::Sensitivity => x.to_vec(),
-        };
+        }
+    }
+
+    /// Physical densities of the design x: filtered, projected at sharpness `beta` (with a
+    /// projection), then the passive elements set.
+    fn physical(&self, x: &[f64], beta: f64) -> Vec<f64> {
+        let mut phys = self.filtered(x);
+        if let Some(projection) = &self.options.projection {
+            phys.iter_mut().for_each(|p| *p = projection.project(*p, beta));
+        }
         for (p, role) in phys.iter_mut().zip(&self.problem.roles) {
             match role {
                 ElementRole::Design => {}
@@ -184,14 +214,22 @@ impl Simp<'_> {
         (m.cg_loop_tolerance * change / self.options.move_limit).clamp(m.cg_tolerance, m.cg_loop_tolerance)
     }
 
-    /// Filtered objective and volume sensitivities with respect to x (zero off the design).
-    fn sensitivities(&self, x: &[f64], phys: &[f64], energy: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    /// Filtered objective and volume sensitivities with respect to x (zero off the design),
+    /// through the projection at sharpness `beta` by the chain rule.
+    fn sensitivities(&self, x: &[f64], phys: &[f64], energy: &[f64], beta: f64) -> (Vec<f64>, Vec<f64>) {
         let o = self.options;
         let mask = |v: f64, e: usize| if self.design[e] { v } else { 0.0 };
+        let slope = match &o.projection {
+            Some(projection) => self.filtered(x).iter().map(|&xf| projection.derivative(xf, beta)).collect(),
+            None => vec![1.0; x.len()],
+        };
         let dc: Vec<f64> = (0..x.len())
-            .map(|e| mask(-o.penal * (o.youngs_modulus - o.min_modulus) * phys[e].powf(o.penal - 1.0) * energy[e], e))
+            .map(|e| {
+                let dc_phys = -o.penal * (o.youngs_modulus - o.min_modulus) * phys[e].powf(o.penal - 1.0) * energy[e];
+                mask(dc_phys * slope[e], e)
+            })
             .collect();
-        let dv: Vec<f64> = (0..x.len()).map(|e| mask(1.0, e)).collect();
+        let dv: Vec<f64> = (0..x.len()).map(|e| mask(slope[e], e)).collect();
         let (dc, dv) = match o.filter {
             FilterKind::Density => {
                 let rows = Some(self.design.as_slice());
@@ -235,17 +273,32 @@ pub fn optimize(
             ElementRole::Void | ElementRole::Outside => 0.0,
         })
         .collect();
-    let mut phys = simp.physical(&x);
+    let beta_at = |iteration: usize| options.projection.map_or(1.0, |p| p.beta_at(iteration));
+    let sharpest = |beta: f64| options.projection.is_none_or(|p| beta >= p.beta_max);
+    let mut mma = Mma::new(&simp.design, MmaOptions::default());
+    let mut scale = None;
     let mut history = Vec::new();
     let mut converged = false;
     let (mut displacements, mut change) = (Vec::new(), options.move_limit);
+    let mut beta = beta_at(1);
     for iteration in 1..=options.maxloop {
+        beta = beta_at(iteration);
+        let phys = simp.physical(&x, beta);
         let analysis = simp.analyse(&phys, &displacements, simp.loop_tolerance(change))?;
         let compliance = analysis.compliance;
-        let (dc, dv) = simp.sensitivities(&x, &phys, &analysis.energy);
-        let x_new = oc_update(&x, &dc, &dv, &simp.design, options.move_limit, target, |xn| {
-            simp.volume(&simp.physical(xn))
-        });
+        let (dc, dv) = simp.sensitivities(&x, &phys, &analysis.energy, beta);
+        let x_new = match options.update {
+            UpdateKind::Oc => oc_update(&x, &dc, &dv, &simp.design, options.move_limit, target, |xn| {
+                simp.volume(&simp.physical(xn, beta))
+            }),
+            UpdateKind::Mma => {
+                let c0 = *scale.get_or_insert(compliance.abs().max(f64::MIN_POSITIVE));
+                let df0dx: Vec<f64> = dc.iter().map(|d| d / c0).collect();
+                let df1dx: Vec<f64> = dv.iter().map(|d| d / target).collect();
+                let point = MmaPoint { df0dx: &df0dx, f1: simp.volume(&phys) / target - 1.0, df1dx: &df1dx };
+                mma.update(&x, &point, options.move_limit)
+            }
+        };
         change = x.iter().zip(&x_new).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         let record = IterationRecord {
             iteration,
@@ -257,14 +310,67 @@ pub fn optimize(
         observer(&record);
         history.push(record);
         x = x_new;
-        phys = simp.physical(&x);
         displacements = analysis.displacements;
-        if change < options.tolx {
+        if change < options.tolx && sharpest(beta) {
             converged = true;
             break;
         }
     }
+    let phys = simp.physical(&x, beta);
     let compliance = simp.analyse(&phys, &displacements, options.multigrid.cg_tolerance)?.compliance;
     let volume_fraction = simp.volume(&phys) / simp.in_domain as f64;
     Ok(SimpResult { densities: phys, history, compliance, volume_fraction, converged })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// The objective and volume gradients through filter and projection match central finite
+    /// differences of the compliance and the volume on a small random design.
+    #[test]
+    fn sensitivities_match_finite_differences() {
+        let grid = Grid { nelx: 6, nely: 2, nelz: 3, h: 1.0, origin: DVec3::ZERO };
+        let fixed: Vec<bool> = (0..3 * grid.n_nodes()).map(|d| grid.node_coords(d / 3)[0] == 0).collect();
+        let mut force = vec![0.0; 3 * grid.n_nodes()];
+        force[3 * grid.node([6, 1, 0]) + 2] = -1.0;
+        let mut roles = vec![ElementRole::Design; grid.n_elements()];
+        roles[5] = ElementRole::Solid;
+        let problem = SimpProblem { grid, roles, fixed, load_cases: vec![(1.0, force)] };
+        let options = SimpOptions {
+            projection: Some(Projection::default()),
+            solver: SolverKind::Cholesky,
+            ..SimpOptions::default()
+        };
+        let design: Vec<bool> = problem.roles.iter().map(|r| *r == ElementRole::Design).collect();
+        let simp = Simp {
+            problem: &problem,
+            options: &options,
+            ke: Hex8Stiffness::unit_cube(options.poisson_ratio).unwrap(),
+            solver: LinearSolver::new(grid, &problem.fixed, options.solver, &options.multigrid).unwrap(),
+            filter: DensityFilter::new(grid, 1.5),
+            design,
+            in_domain: grid.n_elements(),
+        };
+        let beta = 4.0;
+        let x: Vec<f64> = (0..grid.n_elements()).map(|e| 0.2 + 0.6 * ((e * 7919) % 13) as f64 / 12.0).collect();
+        let objective = |x: &[f64]| {
+            let phys = simp.physical(x, beta);
+            (simp.analyse(&phys, &[], 1e-10).unwrap().compliance, simp.volume(&phys))
+        };
+        let phys = simp.physical(&x, beta);
+        let analysis = simp.analyse(&phys, &[], 1e-10).unwrap();
+        let (dc, dv) = simp.sensitivities(&x, &phys, &analysis.energy, beta);
+        for e in [0, 3, 7, 20, 35] {
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x.clone(), x.clone());
+            xp[e] += h;
+            xm[e] -= h;
+            let ((cp, vp), (cm, vm)) = (objective(&xp), objective(&xm));
+            let (fc, fv) = ((cp - cm) / (2.0 * h), (vp - vm) / (2.0 * h));
+            assert!((fc - dc[e]).abs() < 1e-5 * fc.abs().max(1.0), "element {e}: dc {} vs {fc}", dc[e]);
+            assert!((fv - dv[e]).abs() < 1e-6 * fv.abs().max(1.0), "element {e}: dv {} vs {fv}", dv[e]);
+        }
+    }
 }

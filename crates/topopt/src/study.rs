@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 use medialcad_fem::model::Fixture;
 use medialcad_fem::select::Selector;
 
-use crate::simp::{FilterKind, SimpOptions};
+use crate::projection::Projection;
+use crate::simp::{FilterKind, SimpOptions, UpdateKind};
 use crate::solve::SolverKind;
 use crate::TopoptError;
 
@@ -99,7 +100,9 @@ impl Default for MaterialSpec {
     }
 }
 
-/// `[optimization]`: SIMP, filter and OC parameters; `rmin` in model length units.
+/// `[optimization]`: SIMP, filter and update parameters; `rmin` in model length units;
+/// `update = "oc"` or `"mma"`; an `[optimization.projection]` table turns on the Heaviside
+/// projection (keys `eta`, `beta`, `beta_max`, `beta_every`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct OptimizationSpec {
@@ -111,6 +114,8 @@ pub struct OptimizationSpec {
     pub move_limit: f64,
     pub tolx: f64,
     pub maxloop: usize,
+    pub update: UpdateKind,
+    pub projection: Option<Projection>,
     pub solver: SolverKind,
 }
 
@@ -126,6 +131,8 @@ impl Default for OptimizationSpec {
             move_limit: d.move_limit,
             tolx: d.tolx,
             maxloop: d.maxloop,
+            update: d.update,
+            projection: d.projection,
             solver: d.solver,
         }
     }
@@ -244,6 +251,8 @@ impl TopoptStudy {
             move_limit: o.move_limit,
             tolx: o.tolx,
             maxloop: o.maxloop,
+            update: o.update,
+            projection: o.projection,
             solver: o.solver,
             multigrid: Default::default(),
         }
@@ -270,6 +279,12 @@ impl TopoptStudy {
         require(o.move_limit > 0.0 && o.move_limit <= 1.0, || format!("move must lie in (0, 1], got {}", o.move_limit))?;
         require(o.tolx > 0.0, || format!("tolx must be positive, got {}", o.tolx))?;
         require(o.maxloop >= 1, || "maxloop must be at least 1".into())?;
+        if let Some(projection) = &o.projection {
+            projection.check().map_err(TopoptError::Study)?;
+            require(o.filter == FilterKind::Density, || {
+                "the Heaviside projection acts on filtered densities: it needs filter = \"density\"".into()
+            })?;
+        }
         for (name, s) in &self.selectors {
             s.validate().map_err(|msg| TopoptError::Study(format!("selector '{name}': {msg}")))?;
             require(!matches!(s, Selector::Body(_)), || {

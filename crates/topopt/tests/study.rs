@@ -1,6 +1,7 @@
 //! Study files: the shipped top3d cantilever study reproduces setup.json's problem, errors name
 //! what is wrong, passive regions and an STL design space voxelize as constructed, and a small
-//! study runs end to end writing all four result files.
+//! study runs end to end writing all four result files; update and projection keys parse and are
+//! checked.
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +11,7 @@ use medialcad_mesh::io::{read_stl, write_stl, StlFormat};
 use medialcad_mesh::progress::NoProgress;
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_topopt::setup::build_problem;
-use medialcad_topopt::{run_topopt, ElementRole, FilterKind, TopoptError, TopoptStudy};
+use medialcad_topopt::{run_topopt, ElementRole, FilterKind, TopoptError, TopoptStudy, UpdateKind};
 
 fn studies_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies")
@@ -198,4 +199,26 @@ moment = [0.5, 4, -1]
     let bad = small_study("").replace("force = [0, 0, -3]", "force = [0, 0, -3]\nmoment = [1, 0, 0]");
     let e = TopoptStudy::from_toml(&bad, Path::new(".")).unwrap_err().to_string();
     assert!(e.contains("point"), "{e}");
+}
+
+#[test]
+fn update_and_projection_keys() {
+    let base = Path::new(".");
+    let text = small_study("").replace(
+        "maxloop = 6",
+        "maxloop = 6\nupdate = \"mma\"\n[optimization.projection]\nbeta_max = 8.0\nbeta_every = 20",
+    );
+    let options = TopoptStudy::from_toml(&text, base).unwrap().simp_options();
+    assert_eq!(options.update, UpdateKind::Mma);
+    let p = options.projection.unwrap();
+    assert_eq!((p.eta, p.beta, p.beta_max, p.beta_every), (0.5, 1.0, 8.0, 20));
+    let sensitivity = text.replace("update = \"mma\"", "filter = \"sensitivity\"");
+    let e = TopoptStudy::from_toml(&sensitivity, base).unwrap_err().to_string();
+    assert!(e.contains("projection") && e.contains("density"), "{e}");
+    let bad_eta = text.replace("beta_max = 8.0", "eta = 1.5");
+    let e = TopoptStudy::from_toml(&bad_eta, base).unwrap_err().to_string();
+    assert!(e.contains("eta"), "{e}");
+    let bad_update = small_study("").replace("maxloop = 6", "update = \"newton\"");
+    let e = TopoptStudy::from_toml(&bad_update, base).unwrap_err().to_string();
+    assert!(e.contains("newton") || e.contains("update"), "{e}");
 }
