@@ -2,6 +2,7 @@
 //! generalized winding number.
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use super::closest::closest_point_on_triangle;
 use super::winding::triangle_solid_angle;
@@ -65,20 +66,20 @@ pub struct TriangleBvh {
 }
 
 impl TriangleBvh {
-    /// Build the tree over all triangles of `mesh`.
+    /// Build the tree over all triangles of `mesh`; subtrees of more than [`PAR_SIZE`]
+    /// triangles are built in parallel (rayon), with the same tree as a sequential build.
     pub fn new(mesh: &TriMesh) -> Self {
+        let prims = Prims::new(mesh);
         let mut order: Vec<u32> = (0..mesh.triangles.len() as u32).collect();
-        let centroids: Vec<DVec3> = (0..mesh.triangles.len())
-            .map(|t| {
-                let [a, b, c] = mesh.corners(t);
-                (a + b + c) / 3.0
-            })
+        let nodes = if order.is_empty() {
+            Vec::new()
+        } else {
+            build(&prims, &mut order, 0)
+        };
+        let tris = order
+            .par_iter()
+            .map(|&t| prims.corners[t as usize])
             .collect();
-        let mut nodes = Vec::with_capacity(2 * mesh.triangles.len() / LEAF_SIZE + 1);
-        if !order.is_empty() {
-            build(mesh, &centroids, &mut order, 0, &mut nodes);
-        }
-        let tris = order.iter().map(|&t| mesh.corners(t as usize)).collect();
         Self {
             nodes,
             tris,
@@ -244,49 +245,117 @@ impl TriangleBvh {
     }
 }
 
-/// Build the subtree over `order` (whose first entry sits at `offset` in tree order); returns its
-/// node index.
-fn build(
-    mesh: &TriMesh,
-    centroids: &[DVec3],
-    order: &mut [u32],
-    offset: usize,
-    nodes: &mut Vec<Node>,
-) -> u32 {
-    let index = nodes.len() as u32;
-    nodes.push(summarise(mesh, order, offset));
-    if order.len() > LEAF_SIZE {
-        let (clo, chi) = order
-            .iter()
-            .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &t| {
-                (lo.min(centroids[t as usize]), hi.max(centroids[t as usize]))
-            });
-        let ext = chi - clo;
-        let axis = if ext.x >= ext.y && ext.x >= ext.z {
-            0
-        } else if ext.y >= ext.z {
-            1
-        } else {
-            2
-        };
-        let mid = order.len() / 2;
-        order.select_nth_unstable_by(mid, |&a, &b| {
-            centroids[a as usize][axis]
-                .total_cmp(&centroids[b as usize][axis])
-                .then(a.cmp(&b))
-        });
-        let (left, right) = order.split_at_mut(mid);
-        build(mesh, centroids, left, offset, nodes);
-        let r = build(mesh, centroids, right, offset + mid, nodes);
-        let node = &mut nodes[index as usize];
-        node.first = r;
-        node.count = 0;
+/// Per-triangle data the build reads at every level, computed once: corners, centroid
+/// `(a + b + c) / 3`, area vector `(b - a) x (c - a) / 2`, its length, and the area-weighted
+/// centroid.
+struct Prims {
+    corners: Vec<[DVec3; 3]>,
+    centroids: Vec<DVec3>,
+    normals: Vec<DVec3>,
+    areas: Vec<f64>,
+    weighted: Vec<DVec3>,
+}
+
+impl Prims {
+    fn new(mesh: &TriMesh) -> Self {
+        let corners: Vec<[DVec3; 3]> = (0..mesh.triangles.len())
+            .into_par_iter()
+            .map(|t| mesh.corners(t))
+            .collect();
+        let centroids = corners
+            .par_iter()
+            .map(|&[a, b, c]| (a + b + c) / 3.0)
+            .collect();
+        let normals: Vec<DVec3> = corners
+            .par_iter()
+            .map(|&[a, b, c]| 0.5 * (b - a).cross(c - a))
+            .collect();
+        let areas: Vec<f64> = normals.par_iter().map(|n| n.length()).collect();
+        let weighted = corners
+            .par_iter()
+            .zip(&areas)
+            .map(|(&[a, b, c], &ar)| ar * (a + b + c) / 3.0)
+            .collect();
+        Self {
+            corners,
+            centroids,
+            normals,
+            areas,
+            weighted,
+        }
     }
+}
+
+/// Subtrees with more triangles than this are built with their two halves in parallel.
+const PAR_SIZE: usize = 8192;
+
+/// The subtree over `order` (whose first entry sits at `offset` in tree order) in depth-first
+/// order, its root first; child links count from that root.
+fn build(prims: &Prims, order: &mut [u32], offset: usize) -> Vec<Node> {
+    let mut nodes = Vec::with_capacity(2 * order.len() / LEAF_SIZE + 1);
+    build_into(prims, order, offset, &mut nodes);
+    nodes
+}
+
+/// Appends the subtree over `order` to `nodes` (links as indices into `nodes`); returns its
+/// root's index. Split: median on the longest axis of the centroids' box.
+fn build_into(prims: &Prims, order: &mut [u32], offset: usize, nodes: &mut Vec<Node>) -> u32 {
+    let index = nodes.len() as u32;
+    nodes.push(summarise(prims, order, offset));
+    if order.len() <= LEAF_SIZE {
+        return index;
+    }
+    let centroids = &prims.centroids;
+    let (clo, chi) = order
+        .iter()
+        .fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), &t| {
+            (lo.min(centroids[t as usize]), hi.max(centroids[t as usize]))
+        });
+    let ext = chi - clo;
+    let axis = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    let (len, mid) = (order.len(), order.len() / 2);
+    order.select_nth_unstable_by(mid, |&a, &b| {
+        centroids[a as usize][axis]
+            .total_cmp(&centroids[b as usize][axis])
+            .then(a.cmp(&b))
+    });
+    let (left, right) = order.split_at_mut(mid);
+    let r = if len > PAR_SIZE {
+        let (l, r) = rayon::join(
+            || build(prims, left, offset),
+            || build(prims, right, offset + mid),
+        );
+        let base = nodes.len() as u32;
+        nodes.extend(l.into_iter().map(|n| shifted(n, base)));
+        let r_base = nodes.len() as u32;
+        nodes.extend(r.into_iter().map(|n| shifted(n, r_base)));
+        r_base
+    } else {
+        build_into(prims, left, offset, nodes);
+        build_into(prims, right, offset + mid, nodes)
+    };
+    let node = &mut nodes[index as usize];
+    node.first = r;
+    node.count = 0;
     index
 }
 
+/// `node` of a subtree moved to start at index `base`: inner nodes' child links shift.
+fn shifted(mut node: Node, base: u32) -> Node {
+    if node.count == 0 {
+        node.first += base;
+    }
+    node
+}
+
 /// Bounding box and dipole data of a set of triangles, as a leaf over `[offset, offset + len)`.
-fn summarise(mesh: &TriMesh, order: &[u32], offset: usize) -> Node {
+fn summarise(prims: &Prims, order: &[u32], offset: usize) -> Node {
     let mut lo = DVec3::INFINITY;
     let mut hi = DVec3::NEG_INFINITY;
     let mut area_normal = DVec3::ZERO;
@@ -294,15 +363,14 @@ fn summarise(mesh: &TriMesh, order: &[u32], offset: usize) -> Node {
     let mut area = 0.0;
     let mut plain = DVec3::ZERO;
     for &t in order {
-        let [a, b, c] = mesh.corners(t as usize);
+        let t = t as usize;
+        let [a, b, c] = prims.corners[t];
         lo = lo.min(a).min(b).min(c);
         hi = hi.max(a).max(b).max(c);
-        let n = 0.5 * (b - a).cross(c - a);
-        let ar = n.length();
-        area_normal += n;
-        weighted += ar * (a + b + c) / 3.0;
-        plain += (a + b + c) / 3.0;
-        area += ar;
+        area_normal += prims.normals[t];
+        weighted += prims.weighted[t];
+        plain += prims.centroids[t];
+        area += prims.areas[t];
     }
     let centre = if area > 0.0 {
         weighted / area
@@ -311,7 +379,7 @@ fn summarise(mesh: &TriMesh, order: &[u32], offset: usize) -> Node {
     };
     let radius = order
         .iter()
-        .flat_map(|&t| mesh.corners(t as usize))
+        .flat_map(|&t| prims.corners[t as usize])
         .map(|q| q.distance(centre))
         .fold(0.0, f64::max);
     Node {
