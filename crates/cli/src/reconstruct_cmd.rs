@@ -13,7 +13,7 @@ use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::progress::Progress;
 use medialcad_mesh::remesh::RemeshOptions;
-use medialcad_solid::Edits;
+use medialcad_solid::{self_intersections, Edits, Fold};
 
 use crate::input::read_proposal;
 use crate::progress::Bars;
@@ -96,9 +96,13 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
     for repair in &result.solid.repairs {
         eprintln!("note: {repair}");
     }
+    report_folds(&result.solid.folds);
     bars.begin("write outputs", None);
     let summary = write_reconstruction(&args.output, &surface, &result, &options, bars.stage_times())?;
     bars.end();
+    if summary.self_intersection_pairs > 0 {
+        eprintln!("note: the limit surface has {}", self_intersections(&result.solid)?);
+    }
     Ok(format!(
         "reconstruct: {} -> {}: cage {} faces, solid {} control faces{}, V = {:.1} ({:.1} % of the proposal), Hausdorff {:.2} % of the diagonal, {} self-intersections, {:.1} s",
         args.input.display(),
@@ -115,6 +119,18 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
         summary.self_intersection_pairs,
         start.elapsed().as_secs_f64()
     ))
+}
+
+/// Prints the local folds of the cage (their walls run into each other), the worst few in full.
+fn report_folds(folds: &[Fold]) {
+    const SHOWN: usize = 5;
+    if folds.is_empty() {
+        return;
+    }
+    eprintln!("note: the cage has {} local folds; the worst:", folds.len());
+    for fold in folds.iter().take(SHOWN) {
+        eprintln!("  {fold}");
+    }
 }
 
 /// Runs `cage`; returns the one-line summary.

@@ -2,13 +2,14 @@
 
 use glam::DVec3;
 
-/// Vertices (with the cage vertex each comes from) and faces (with their cage face group).
+/// Vertices (with the cage vertex each comes from) and faces (with the cage face each is offset
+/// from or closes).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Builder {
     pub positions: Vec<DVec3>,
     pub source: Vec<u32>,
     pub faces: Vec<Vec<u32>>,
-    pub face_group: Vec<Option<u32>>,
+    pub cage_face: Vec<u32>,
 }
 
 impl Builder {
@@ -19,9 +20,9 @@ impl Builder {
         self.positions.len() as u32 - 1
     }
 
-    /// Add a face in the group `group`.
-    pub fn face(&mut self, corners: Vec<u32>, group: Option<u32>) {
+    /// Add a face that comes from cage face `cage_face`.
+    pub fn face(&mut self, corners: Vec<u32>, cage_face: usize) {
         self.faces.push(corners);
-        self.face_group.push(group);
+        self.cage_face.push(cage_face as u32);
     }
 }

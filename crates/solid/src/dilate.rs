@@ -8,9 +8,10 @@ use medialcad_mesh::subdivide::Adjacency;
 use medialcad_mesh::PolyMesh;
 
 use crate::builder::Builder;
+use crate::fold::{cage_folds, fold_crease_deg};
 use crate::offset::wedge_offset;
 use crate::options::Local;
-use crate::repair::repair_cage;
+use crate::repair::{repair_cage, Repaired};
 use crate::rim::{add_rims, RimContext};
 use crate::wedge::{wedges, BOTTOM, TOP};
 use crate::{Solid, SolidError, SolidOptions};
@@ -20,11 +21,16 @@ use crate::{Solid, SolidError, SolidOptions};
 /// face are kept with outward winding, and every boundary is closed by a rim. Faces that cannot
 /// be dilated (degenerate, duplicated or folded onto a neighbour, see [`crate::CageRepair`]) are removed
 /// first and listed in [`Solid::repairs`]; a result that is still not a closed, consistently
-/// oriented manifold is an error naming the cage edge.
+/// oriented manifold is an error naming the cage edge. Local folds of the cage (see
+/// [`crate::Fold`]) are listed in [`Solid::folds`].
 pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidError> {
     validate(cage)?;
     options.validate(&cage.mesh.group_names)?;
-    let (cage, repairs) = repair_cage(cage);
+    let Repaired {
+        cage,
+        repairs,
+        kept,
+    } = repair_cage(cage);
     if cage.mesh.faces.is_empty() {
         return Err(SolidError::Empty);
     }
@@ -37,7 +43,12 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
             .map(String::as_str)
     };
     let local: Vec<Local> = (0..mesh.positions.len())
-        .map(|v| options.local(group_name(v), group_name(v).and_then(|n| cage.rim_hints.get(n))))
+        .map(|v| {
+            options.local(
+                group_name(v),
+                group_name(v).and_then(|n| cage.rim_hints.get(n)),
+            )
+        })
         .collect();
     let radius: Vec<f64> = cage
         .radii
@@ -54,14 +65,13 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         out.vertex(mesh.positions[v as usize] + d, v);
     }
     for (f, face) in mesh.faces.iter().enumerate() {
-        let group = mesh.face_group.get(f).copied();
         let top = (0..face.len()).map(|k| w.class(f, k, TOP)).collect();
         let bottom = (0..face.len())
             .rev()
             .map(|k| w.class(f, k, BOTTOM))
             .collect();
-        out.face(top, group);
-        out.face(bottom, group);
+        out.face(top, f);
+        out.face(bottom, f);
     }
     let cx = RimContext {
         mesh,
@@ -73,7 +83,14 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         max_factor: options.max_offset_factor,
     };
     add_rims(&cx, &mut out)?;
-    check_closed(&out, &cage.mesh)?;
+    check_closed(&out, &cage.mesh, &kept)?;
+    let folds = cage_folds(
+        mesh,
+        &adj,
+        &w.face_normal,
+        fold_crease_deg(options.max_offset_factor),
+        &kept,
+    );
     let has_groups = !mesh.face_group.is_empty();
     let vertex_group = if cage.vertex_group.is_empty() {
         Vec::new()
@@ -89,22 +106,28 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
             faces: out.faces,
             group_names: mesh.group_names.clone(),
             face_group: if has_groups {
-                out.face_group.into_iter().map(|g| g.unwrap_or(0)).collect()
+                out.cage_face
+                    .iter()
+                    .map(|&f| mesh.face_group[f as usize])
+                    .collect()
             } else {
                 Vec::new()
             },
         },
+        cage_face: out.cage_face.iter().map(|&f| kept[f as usize]).collect(),
         radius: out.source.iter().map(|&v| radius[v as usize]).collect(),
         cage_vertex: out.source,
         vertex_group,
         subdivision_levels: options.subdivision_levels,
         repairs,
+        folds,
     })
 }
 
 /// Every directed edge of the assembled control mesh once and its reverse once; otherwise an
 /// error naming the cage edge the offending control edge was offset from.
-fn check_closed(out: &Builder, cage: &PolyMesh) -> Result<(), SolidError> {
+/// `kept` maps the faces of `cage` to the cage as given.
+fn check_closed(out: &Builder, cage: &PolyMesh, kept: &[usize]) -> Result<(), SolidError> {
     let mut directed: BTreeMap<(u32, u32), usize> = BTreeMap::new();
     for face in &out.faces {
         for k in 0..face.len() {
@@ -126,7 +149,7 @@ fn check_closed(out: &Builder, cage: &PolyMesh) -> Result<(), SolidError> {
         .iter()
         .enumerate()
         .filter(|(_, f)| f.contains(&ca) && f.contains(&cb))
-        .map(|(f, _)| f.to_string())
+        .map(|(f, _)| kept[f].to_string())
         .collect::<Vec<_>>();
     Err(SolidError::NotManifold {
         cage_edge: [ca as usize, cb as usize],

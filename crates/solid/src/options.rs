@@ -77,10 +77,22 @@ impl SolidOptions {
     /// `hint` for it, else the global ones.
     pub(crate) fn local(&self, name: Option<&str>, hint: Option<&RimHint>) -> Local {
         let g = name.and_then(|n| self.groups.get(n));
-        let hint_shape = hint.map(|h| if h.rectangular { RimShape::Rectangle } else { RimShape::Semicircle });
+        let hint_shape = hint.map(|h| {
+            if h.rectangular {
+                RimShape::Rectangle
+            } else {
+                RimShape::Semicircle
+            }
+        });
         Local {
-            rim_shape: g.and_then(|g| g.rim_shape).or(hint_shape).unwrap_or(self.rim_shape),
-            rim_scale: g.and_then(|g| g.rim_scale).or(hint.map(|h| h.reach)).unwrap_or(self.rim_scale),
+            rim_shape: g
+                .and_then(|g| g.rim_shape)
+                .or(hint_shape)
+                .unwrap_or(self.rim_shape),
+            rim_scale: g
+                .and_then(|g| g.rim_scale)
+                .or(hint.map(|h| h.reach))
+                .unwrap_or(self.rim_scale),
             dilation: g.and_then(|g| g.dilation).unwrap_or(self.dilation),
         }
     }

@@ -59,9 +59,19 @@ impl std::fmt::Display for CageRepair {
     }
 }
 
+/// A cage after [`repair_cage`].
+pub(crate) struct Repaired {
+    /// The cage without the removed faces.
+    pub cage: Cage,
+    /// What was removed.
+    pub repairs: Vec<CageRepair>,
+    /// For each face of `cage`, its index in the cage as given.
+    pub kept: Vec<usize>,
+}
+
 /// The cage without the faces that cannot be dilated (see the module docs), and what was
 /// removed. Consecutive repeated corners are merged first; faces are otherwise unchanged.
-pub(crate) fn repair_cage(cage: &Cage) -> (Cage, Vec<CageRepair>) {
+pub(crate) fn repair_cage(cage: &Cage) -> Repaired {
     let mesh = &cage.mesh;
     let mut faces: Vec<Option<Vec<u32>>> =
         mesh.faces.iter().map(|f| Some(merged_corners(f))).collect();
@@ -89,15 +99,21 @@ pub(crate) fn repair_cage(cage: &Cage) -> (Cage, Vec<CageRepair>) {
     let mut out = cage.clone();
     out.mesh.faces.clear();
     out.mesh.face_group.clear();
+    let mut kept = Vec::new();
     for (f, face) in faces.into_iter().enumerate() {
         if let Some(face) = face {
             out.mesh.faces.push(face);
+            kept.push(f);
             if let Some(&g) = mesh.face_group.get(f) {
                 out.mesh.face_group.push(g);
             }
         }
     }
-    (out, repairs)
+    Repaired {
+        cage: out,
+        repairs,
+        kept,
+    }
 }
 
 /// `face` with runs of one repeated corner merged (cyclically).

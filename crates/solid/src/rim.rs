@@ -96,7 +96,6 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
     }
     let s = cx.segments as usize;
     for (f, [start, end]) in edges {
-        let group = cx.mesh.face_group.get(f).copied();
         let oriented = |(id, forward): (usize, bool)| {
             let mut chain = profiles[id].chain.clone();
             if !forward {
@@ -106,7 +105,7 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
         };
         let (pp, pq) = (oriented(start), oriented(end));
         for j in 0..s {
-            out.face(vec![pq[j], pp[j], pp[j + 1], pq[j + 1]], group);
+            out.face(vec![pq[j], pp[j], pp[j + 1], pq[j + 1]], f);
         }
     }
     add_caps(cx, &profiles, out)
@@ -255,25 +254,26 @@ fn add_caps(cx: &RimContext, profiles: &[Profile], out: &mut Builder) -> Result<
         while let Some((&first, _)) = by_start.iter().next() {
             let mut ring = Vec::new();
             let mut outward = DVec3::ZERO;
-            let mut group = None;
+            let mut source = None;
             let mut at = first;
             while let Some(i) = by_start.remove(&at) {
                 let (chain, o, face) = &chains[i];
                 ring.extend_from_slice(&chain[..chain.len() - 1]);
                 outward += *o;
-                group = group.or_else(|| cx.mesh.face_group.get(*face).copied());
+                source = source.or(Some(*face));
                 at = chain[chain.len() - 1];
             }
-            if at != first || outward.length_squared() == 0.0 {
+            let Some(source) = source.filter(|_| at == first && outward.length_squared() > 0.0)
+            else {
                 return Err(rim_error(v, "open rim ends do not form a closed loop"));
-            }
+            };
             let reach = cx.local[v as usize].rim_scale * cx.radius[v as usize];
             let centre_position = cx.mesh.positions[v as usize] + reach * outward.normalize();
             let centre = out.vertex(centre_position, v);
             for i in (0..ring.len()).step_by(2) {
                 out.face(
                     vec![centre, ring[i], ring[i + 1], ring[(i + 2) % ring.len()]],
-                    group,
+                    source,
                 );
             }
         }

@@ -3,7 +3,7 @@
 use medialcad_mesh::subdivide::limit_surface;
 use medialcad_mesh::PolyMesh;
 
-use crate::CageRepair;
+use crate::{CageRepair, Fold};
 
 /// A dilated cage (paper section 3.4.2): `control` is a closed, outward-oriented control mesh
 /// (quads where the cage has quads) with the cage's face groups; `cage_vertex[v]` is the cage
@@ -22,8 +22,13 @@ pub struct Solid {
     pub vertex_group: Vec<u32>,
     /// Catmull-Clark level of [`Solid::limit_surface`].
     pub subdivision_levels: u32,
+    /// Per control face: the cage face it is offset from or closes (rims: the face of their
+    /// boundary edge), numbered as in the cage given to [`crate::build_solid`].
+    pub cage_face: Vec<usize>,
     /// Cage faces removed before dilation because they could not be dilated.
     pub repairs: Vec<CageRepair>,
+    /// Local folds of the cage, worst first (their inner walls run into each other).
+    pub folds: Vec<Fold>,
 }
 
 impl Solid {

@@ -164,7 +164,7 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Wedges {
 }
 
 /// Whether `face` has `b` right after `a` in its winding.
-fn runs_from(face: &[u32], a: u32, b: u32) -> bool {
+pub(crate) fn runs_from(face: &[u32], a: u32, b: u32) -> bool {
     let n = face.len();
     (0..n).any(|k| face[k] == a && face[(k + 1) % n] == b)
 }
