@@ -47,8 +47,8 @@ pub fn add_uncovered_poles(
     let Subcomplex { mesh, tets, face_counts } = welded;
     let n = poles.len();
     let mut covered = vec![false; n];
-    for t in &mesh.touching {
-        for &s in t {
+    for &t in tets.iter() {
+        for &s in &del.tets[t as usize] {
             if let Some(c) = covered.get_mut(s as usize) {
                 *c = true;
             }
@@ -90,9 +90,6 @@ pub fn add_uncovered_poles(
             *slot = mesh.centres.len() as u32;
             mesh.centres.push(vor.centres[t as usize]);
             mesh.radii.push(vor.radii[t as usize]);
-            let mut tv = del.tets[t as usize].to_vec();
-            tv.sort_unstable();
-            mesh.touching.push(tv);
             tets.push(t);
         }
         vertex_of_sample[s] = *slot;

@@ -23,11 +23,11 @@ pub struct Delaunay {
 }
 
 impl Delaunay {
-    /// The tables of [`Delaunay`] for the tetrahedra `tets` of `n_points` points (both built at
-    /// once: their scatter passes are sequential).
+    /// The tables of [`Delaunay`] for the tetrahedra `tets` of `n_points` points: the incidence
+    /// by a counting sort, then the graph from it in parallel.
     pub fn from_tets(n_points: usize, tets: Vec<[u32; 4]>) -> Self {
-        let (incident, graph) =
-            rayon::join(|| Adjacency::from_cells(n_points, &tets), || Adjacency::from_cell_neighbours(n_points, &tets));
+        let incident = Adjacency::from_cells(n_points, &tets);
+        let graph = incident.cell_neighbours(&tets);
         Self { tets, incident, graph }
     }
 }

@@ -6,6 +6,11 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+/// Rows per parallel chunk of [`Adjacency::cell_neighbours`] and of the gather of [`counting_sort`].
+const ROW_CHUNK: usize = 8192;
+/// Smallest input chunk of a parallel [`counting_sort`].
+const SORT_CHUNK: usize = 65536;
+
 /// Sorted neighbour lists of `len()` vertices in one flat array (also used for other
 /// compressed rows: the cells incident to each vertex, the members of each cluster).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -21,103 +26,64 @@ impl Adjacency {
     /// `types::edges_with_isolated` returns them): every row comes out ascending and unique.
     /// Edges with an endpoint `>= n` are ignored.
     pub fn from_sorted_edges(n: usize, edges: &[[u32; 2]]) -> Self {
-        Self::from_sorted_edges_where(n, edges, |_| true)
-    }
-
-    /// Like [`Adjacency::from_sorted_edges`] over the edges `e` with `keep(e)` only.
-    pub fn from_sorted_edges_where(n: usize, edges: &[[u32; 2]], keep: impl Fn(usize) -> bool) -> Self {
-        let valid = |k: usize| {
-            let [a, b] = edges[k];
-            (a as usize) < n && (b as usize) < n && keep(k)
-        };
-        let mut offsets = vec![0usize; n + 1];
-        for (k, &[a, b]) in edges.iter().enumerate() {
-            if valid(k) {
-                offsets[a as usize + 1] += 1;
-                offsets[b as usize + 1] += 1;
-            }
-        }
-        for v in 0..n {
-            offsets[v + 1] += offsets[v];
-        }
-        let mut fill = offsets.clone();
-        let mut items = vec![0u32; offsets[n]];
         // In sorted edge order, row v first receives its smaller neighbours (edges [a, v]) in
-        // ascending a, then its larger ones (edges [v, b]) in ascending b.
-        for (k, &[a, b]) in edges.iter().enumerate() {
-            if valid(k) {
-                items[fill[a as usize]] = b;
-                fill[a as usize] += 1;
-                items[fill[b as usize]] = a;
-                fill[b as usize] += 1;
-            }
-        }
+        // ascending a, then its larger ones (edges [v, b]) in ascending b; the sort is stable.
+        let (offsets, items) = counting_sort(n, edges.len(), |k| {
+            let [a, b] = edges[k];
+            // An edge with an end out of range is dropped whole.
+            let keep = (a as usize) < n && (b as usize) < n;
+            [(if keep { a } else { u32::MAX }, b), (if keep { b } else { u32::MAX }, a)]
+        });
         Self { offsets, items }
     }
 
     /// Row `v`: the indices of the cells (tetrahedra, triangles, ...) that contain `v`, ascending;
-    /// vertex indices `>= n` are ignored. Counting sort, no per-row allocation.
+    /// vertex indices `>= n` are ignored. Counting sort ([`counting_sort`]), no per-row allocation.
     pub fn from_cells<const K: usize>(n: usize, cells: &[[u32; K]]) -> Self {
-        let mut offsets = vec![0usize; n + 1];
-        for &v in cells.iter().flatten().filter(|&&v| (v as usize) < n) {
-            offsets[v as usize + 1] += 1;
-        }
-        for i in 0..n {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut fill = offsets.clone();
-        let mut items = vec![0u32; offsets[n]];
-        for (c, cell) in cells.iter().enumerate() {
-            for &v in cell.iter().filter(|&&v| (v as usize) < n) {
-                items[fill[v as usize]] = c as u32;
-                fill[v as usize] += 1;
-            }
-        }
+        let (offsets, items) = counting_sort(n, cells.len(), |c| cells[c].map(|v| (v, c as u32)));
         Self { offsets, items }
     }
 
     /// Row `v`: the other vertices of the cells that contain `v`, ascending and unique (for
-    /// tetrahedra: the Delaunay graph). The cells' other corners are scattered into the rows in
-    /// one pass over the cells (sequential reads), then each row is sorted and deduplicated in
-    /// parallel. Vertex indices `>= n` are ignored.
-    pub fn from_cell_neighbours<const K: usize>(n: usize, cells: &[[u32; K]]) -> Self {
-        let inside = |v: u32| (v as usize) < n;
-        let mut starts = vec![0usize; n + 1];
-        for &v in cells.iter().flatten().filter(|&&v| inside(v)) {
-            starts[v as usize + 1] += K - 1;
-        }
-        for i in 0..n {
-            starts[i + 1] += starts[i];
-        }
-        let mut fill = starts.clone();
-        let mut items = vec![0u32; starts[n]];
-        for cell in cells {
-            for (k, &v) in cell.iter().enumerate().filter(|&(_, &v)| inside(v)) {
-                for (m, &w) in cell.iter().enumerate() {
-                    if m != k {
-                        items[fill[v as usize]] = w;
-                        fill[v as usize] += 1;
-                    }
-                }
-            }
-        }
-        let unique: Vec<&[u32]> = split_rows_mut(&mut items, &starts)
+    /// tetrahedra: the Delaunay graph), from `self`, the rows of cells incident to each vertex
+    /// ([`Adjacency::from_cells`] of `cells`). Rows are gathered in parallel chunks, each with
+    /// a marker array instead of a sort of the repeated corners; only the unique ones are sorted.
+    pub fn cell_neighbours<const K: usize>(&self, cells: &[[u32; K]]) -> Self {
+        let n = self.len();
+        let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK))
             .into_par_iter()
-            .with_min_len(256)
-            .enumerate()
-            .map(|(v, row)| {
-                row.sort_unstable();
-                let mut len = 0;
-                for i in 0..row.len() {
-                    if row[i] as usize != v && (len == 0 || row[len - 1] != row[i]) {
-                        row[len] = row[i];
-                        len += 1;
+            .map(|c| {
+                let rows = c * ROW_CHUNK..(c * ROW_CHUNK + ROW_CHUNK).min(n);
+                let mut seen = vec![u32::MAX; n];
+                let mut lens = Vec::with_capacity(rows.len());
+                let mut items = Vec::new();
+                for v in rows {
+                    let start = items.len();
+                    seen[v] = v as u32;
+                    for &cell in self.neighbours(v) {
+                        for &w in &cells[cell as usize] {
+                            if (w as usize) < n && seen[w as usize] != v as u32 {
+                                seen[w as usize] = v as u32;
+                                items.push(w);
+                            }
+                        }
                     }
+                    items[start..].sort_unstable();
+                    lens.push(items.len() - start);
                 }
-                &row[..len]
+                (lens, items)
             })
             .collect();
-        Self::from_rows(&unique)
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0);
+        let mut items = Vec::with_capacity(chunks.iter().map(|c| c.1.len()).sum());
+        for (lens, chunk_items) in &chunks {
+            for &l in lens {
+                offsets.push(offsets[offsets.len() - 1] + l);
+            }
+            items.extend_from_slice(chunk_items);
+        }
+        Self { offsets, items }
     }
 
     /// Rows from their offsets (ascending from 0, `n + 1` of them, the last `items.len()`) and
@@ -164,13 +130,6 @@ impl Adjacency {
             _ => &[],
         }
     }
-
-    /// The adjacency restricted per vertex: row `v` becomes `select(v, row)` (a sub-slice or
-    /// any slice of indices), in parallel.
-    pub fn map_rows<'a>(&'a self, select: impl Fn(usize, &'a [u32]) -> &'a [u32] + Sync) -> Self {
-        let rows: Vec<&[u32]> = (0..self.len()).into_par_iter().map(|v| select(v, self.neighbours(v))).collect();
-        Self::from_rows(&rows)
-    }
 }
 
 /// `iterations` Jacobi umbrella steps `p += factor * (mean of neighbours - p)` for each factor of
@@ -202,28 +161,74 @@ pub fn umbrella_smooth(positions: &mut [DVec3], adjacency: &Adjacency, iteration
     }
 }
 
-/// Sorts `(bucket, key)` items by bucket, then by key: a counting sort on the bucket (a vertex
-/// index below `n`) followed by small parallel sorts inside each bucket, much faster than one
-/// comparison sort over millions of edge or face keys. Returns the bucket offsets and the keys in
-/// order; items with a bucket `>= n` are dropped.
-pub(crate) fn bucket_sort<T: Copy + Ord + Send + Sync + Default>(n: usize, items: &[(u32, T)]) -> (Vec<usize>, Vec<T>) {
+/// Stable counting sort (Knuth, TAOCP vol. 3, 5.2, algorithm D) of the `M` `(bucket, key)`
+/// items that `items(i)` gives for each `i` in `0..len`, by bucket (a vertex index below `n`;
+/// items with another bucket, e.g. `u32::MAX`, are dropped): returns the bucket offsets and the
+/// keys, each bucket in input order. One counting sort per contiguous input chunk runs in
+/// parallel, then the chunks' buckets are concatenated in chunk order (in parallel over ranges
+/// of buckets), so the result equals the sequential sort's for any number of chunks.
+pub(crate) fn counting_sort<T, const M: usize>(n: usize, len: usize, items: impl Fn(usize) -> [(u32, T); M] + Sync) -> (Vec<usize>, Vec<T>)
+where
+    T: Copy + Default + Send + Sync,
+{
+    let chunk = len.div_ceil(rayon::current_num_threads().max(1)).max(SORT_CHUNK);
+    let mut local: Vec<(Vec<usize>, Vec<T>)> = (0..len.div_ceil(chunk))
+        .into_par_iter()
+        .map(|c| {
+            let range = c * chunk..(c * chunk + chunk).min(len);
+            let mut offsets = vec![0usize; n + 1];
+            for i in range.clone() {
+                for (b, _) in items(i) {
+                    if (b as usize) < n {
+                        offsets[b as usize + 1] += 1;
+                    }
+                }
+            }
+            for v in 0..n {
+                offsets[v + 1] += offsets[v];
+            }
+            let mut fill = offsets.clone();
+            let mut keys = vec![T::default(); offsets[n]];
+            for i in range {
+                for (b, key) in items(i) {
+                    if (b as usize) < n {
+                        keys[fill[b as usize]] = key;
+                        fill[b as usize] += 1;
+                    }
+                }
+            }
+            (offsets, keys)
+        })
+        .collect();
+    if local.len() <= 1 {
+        return local.pop().unwrap_or_else(|| (vec![0; n + 1], Vec::new()));
+    }
     let mut offsets = vec![0usize; n + 1];
-    for &(b, _) in items {
-        if (b as usize) < n {
-            offsets[b as usize + 1] += 1;
-        }
-    }
     for v in 0..n {
-        offsets[v + 1] += offsets[v];
+        offsets[v + 1] = offsets[v] + local.iter().map(|(o, _)| o[v + 1] - o[v]).sum::<usize>();
     }
-    let mut fill = offsets.clone();
     let mut keys = vec![T::default(); offsets[n]];
-    for &(b, key) in items {
-        if (b as usize) < n {
-            keys[fill[b as usize]] = key;
-            fill[b as usize] += 1;
+    let ranges: Vec<usize> = (0..n.div_ceil(ROW_CHUNK)).map(|r| r * ROW_CHUNK).chain([n]).collect();
+    let bounds: Vec<usize> = ranges.iter().map(|&v| offsets[v]).collect();
+    split_rows_mut(&mut keys, &bounds).into_par_iter().zip(ranges.par_windows(2)).for_each(|(out, rows)| {
+        let mut at = 0;
+        for v in rows[0]..rows[1] {
+            for (o, k) in &local {
+                let part = &k[o[v]..o[v + 1]];
+                out[at..at + part.len()].copy_from_slice(part);
+                at += part.len();
+            }
         }
-    }
+    });
+    (offsets, keys)
+}
+
+/// Sorts `(bucket, key)` items by bucket, then by key: a [`counting_sort`] on the bucket (a
+/// vertex index below `n`) followed by small parallel sorts inside each bucket, much faster than
+/// one comparison sort over millions of edge or face keys. Returns the bucket offsets and the
+/// keys in order; items with a bucket `>= n` are dropped.
+pub(crate) fn bucket_sort<T: Copy + Ord + Send + Sync + Default>(n: usize, items: &[(u32, T)]) -> (Vec<usize>, Vec<T>) {
+    let (offsets, mut keys) = counting_sort(n, items.len(), |i| [items[i]]);
     split_rows_mut(&mut keys, &offsets).par_iter_mut().with_min_len(256).for_each(|s| s.sort_unstable());
     (offsets, keys)
 }
@@ -266,5 +271,20 @@ mod tests {
         medialcad_mesh::smooth::laplacian_smooth(&mut a, &lists, 3, None);
         umbrella_smooth(&mut b, &Adjacency::from_triangles(5, &tris), 3, &[1.0]);
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn chunked_counting_sort_is_the_stable_sort() {
+        // Enough items for several parallel chunks; buckets >= n are dropped.
+        let mut rng = medialcad_mesh::geometry::SplitMix64::new(5);
+        let n = 1000;
+        let items: Vec<(u32, u32)> = (0..3 * SORT_CHUNK as u32).map(|i| ((rng.next_f64() * 1010.0) as u32, i)).collect();
+        let (offsets, keys) = counting_sort(n, items.len() / 2, |i| [items[2 * i], items[2 * i + 1]]);
+        let mut expected: Vec<(u32, u32)> = items.iter().copied().filter(|&(b, _)| (b as usize) < n).collect();
+        expected.sort_by_key(|&(b, _)| b);
+        assert_eq!(keys, expected.iter().map(|&(_, k)| k).collect::<Vec<_>>());
+        for v in 0..n {
+            assert!(expected[offsets[v]..offsets[v + 1]].iter().all(|&(b, _)| b as usize == v));
+        }
     }
 }

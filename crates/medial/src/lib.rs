@@ -190,7 +190,8 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     stats.voronoi_faces = raw.0;
     stats.pole_filled_samples = raw.1;
     let medial = stage(progress, &mut stats, "post-processing", || {
-        postprocess::postprocess(&raw.2.mesh, &raw.2.face_counts, options.post_smooth_iterations, options.merge_fraction * mean_edge, &radius_at)
+        let touching = raw.2.touching(&del);
+        postprocess::postprocess(&raw.2.mesh, &touching, &raw.2.face_counts, options.post_smooth_iterations, options.merge_fraction * mean_edge, &radius_at)
     });
     Ok(MedialResult { samples: smoothed.positions, poles, medial, stats })
 }

@@ -154,12 +154,30 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
 /// The welded medial surface with what later stages need to know about it.
 #[derive(Debug, Clone, Default)]
 pub struct Subcomplex {
-    /// The mesh of Voronoi vertices and fan-triangulated Voronoi faces.
+    /// The mesh of Voronoi vertices and fan-triangulated Voronoi faces; its `touching` lists are
+    /// left empty (see [`Subcomplex::touching`]), which saves one small allocation per vertex.
     pub mesh: MedialMesh,
     /// The tetrahedron (Voronoi vertex) of each mesh vertex.
     pub tets: Vec<u32>,
     /// The number of faces of each edge of `mesh.edges` ([`edges_and_face_counts`]).
     pub face_counts: Vec<u32>,
+}
+
+impl Subcomplex {
+    /// Row `i`: the touching samples of vertex `i`, the four samples of its tetrahedron in
+    /// `del`, ascending, as one flat table.
+    pub fn touching(&self, del: &Delaunay) -> Adjacency {
+        let rows: Vec<[u32; 4]> = self.tets.par_iter().map(|&t| sorted_tet(del, t)).collect();
+        let offsets = (0..=rows.len()).map(|i| 4 * i).collect();
+        Adjacency::from_parts(offsets, rows.into_iter().flatten().collect())
+    }
+}
+
+/// The samples of tetrahedron `t`, ascending (the touching samples of its circumball).
+pub(crate) fn sorted_tet(del: &Delaunay, t: u32) -> [u32; 4] {
+    let mut tv = del.tets[t as usize];
+    tv.sort_unstable();
+    tv
 }
 
 /// The medial surface mesh of the selected faces (`cycles`, see [`select_faces`]): Voronoi
@@ -177,14 +195,6 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
     }
     let centres = used.par_iter().map(|&t| vor.centres[t as usize]).collect();
     let radii = used.par_iter().map(|&t| vor.radii[t as usize]).collect();
-    let touching = used
-        .par_iter()
-        .map(|&t| {
-            let mut tv = del.tets[t as usize].to_vec();
-            tv.sort_unstable();
-            tv
-        })
-        .collect();
     let faces: Vec<[u32; 3]> = (0..cycles.len())
         .into_par_iter()
         .flat_map_iter(|f| {
@@ -194,5 +204,5 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
         })
         .collect();
     let (edges, face_counts) = edges_and_face_counts(&faces, &[]);
-    Subcomplex { mesh: MedialMesh { centres, radii, edges, faces, touching }, tets: used, face_counts }
+    Subcomplex { mesh: MedialMesh { centres, radii, edges, faces, touching: Vec::new() }, tets: used, face_counts }
 }

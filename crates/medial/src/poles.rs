@@ -61,9 +61,7 @@ pub fn pole_mesh(
         if let Some(t) = *pole {
             centres[s] = vor.centres[t as usize];
             radii[s] = vor.radii[t as usize];
-            let mut tv = del.tets[t as usize].to_vec();
-            tv.sort_unstable();
-            touching[s] = tv;
+            touching[s] = crate::medial_surface::sorted_tet(del, t).to_vec();
         }
     }
     let filled = known.iter().filter(|&&k| !k).count();

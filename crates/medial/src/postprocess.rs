@@ -11,7 +11,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::graph::{bucket_sort, umbrella_smooth, Adjacency};
+use crate::graph::{bucket_sort, counting_sort, umbrella_smooth, Adjacency};
 use crate::types::{edges_with_isolated, MedialMesh};
 
 /// Cosine of the smallest angle (120 degrees, a 60-degree turn) between the two feature edges at
@@ -19,24 +19,48 @@ use crate::types::{edges_with_isolated, MedialMesh};
 const MAX_TURN_COS: f64 = -0.5;
 
 /// Smoothing neighbours: all edge neighbours, except along feature curves (see module docs);
-/// `counts[k]`: the number of faces of edge `k`.
+/// `counts[k]`: the number of faces of edge `k`. One pass over the feature edges finds each
+/// vertex's feature neighbours (the two of a curve vertex suffice for its turn test), then one
+/// [`counting_sort`] over the sorted edges keeps, per row, the edges its vertex smooths along
+/// (ascending, as [`Adjacency::from_sorted_edges`] would give them).
 fn smoothing_neighbours(mesh: &MedialMesh, counts: &[u32]) -> Adjacency {
     let n = mesh.len();
-    let all = Adjacency::from_sorted_edges(n, &mesh.edges);
-    let feature = Adjacency::from_sorted_edges_where(n, &mesh.edges, |k| counts[k] != 2);
-    let c = &mesh.centres;
-    let straight = |v: usize, f: &[u32]| {
-        let (d0, d1) = (c[f[0] as usize] - c[v], c[f[1] as usize] - c[v]);
-        d0.dot(d1) <= MAX_TURN_COS * d0.length() * d1.length()
-    };
-    all.map_rows(|v, row| {
-        let f = feature.neighbours(v);
-        match f.len() {
-            0 => row,
-            2 if straight(v, f) => f,
-            _ => &[],
+    let mut degree = vec![0u32; n];
+    let mut ends = vec![[0u32; 2]; n];
+    for (k, &[a, b]) in mesh.edges.iter().enumerate() {
+        if counts[k] != 2 {
+            for (v, w) in [(a, b), (b, a)] {
+                let d = &mut degree[v as usize];
+                if *d < 2 {
+                    ends[v as usize][*d as usize] = w;
+                }
+                *d += 1;
+            }
         }
-    })
+    }
+    let c = &mesh.centres;
+    // Per vertex: smoothed along all edges (0), along its straight feature curve (1), fixed (2).
+    let mode: Vec<u8> = (0..n)
+        .into_par_iter()
+        .map(|v| match degree[v] {
+            0 => 0,
+            2 => {
+                let (d0, d1) = (c[ends[v][0] as usize] - c[v], c[ends[v][1] as usize] - c[v]);
+                if d0.dot(d1) <= MAX_TURN_COS * d0.length() * d1.length() { 1 } else { 2 }
+            }
+            _ => 2,
+        })
+        .collect();
+    let along = |v: u32, k: usize| match mode[v as usize] {
+        0 => true,
+        1 => counts[k] != 2,
+        _ => false,
+    };
+    let (offsets, items) = counting_sort(n, mesh.edges.len(), |k| {
+        let [a, b] = mesh.edges[k];
+        [(if along(a, k) { a } else { u32::MAX }, b), (if along(b, k) { b } else { u32::MAX }, a)]
+    });
+    Adjacency::from_parts(offsets, items)
 }
 
 /// Cluster index per vertex, merging "all neighbours within `distance`" (paper section 3.2)
@@ -70,8 +94,8 @@ fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
     (cluster, count as usize)
 }
 
-/// Per cluster, the sorted union of the touching samples of its vertices.
-fn merge_touching(touching: &[Vec<u32>], cluster: &[u32], count: usize) -> Vec<Vec<u32>> {
+/// Per cluster, the sorted union of the touching samples (rows of `touching`) of its vertices.
+fn merge_touching(touching: &Adjacency, cluster: &[u32], count: usize) -> Vec<Vec<u32>> {
     let members = Adjacency::from_cells(count, &cluster.iter().map(|&c| [c]).collect::<Vec<_>>());
     (0..count)
         .into_par_iter()
@@ -79,7 +103,7 @@ fn merge_touching(touching: &[Vec<u32>], cluster: &[u32], count: usize) -> Vec<V
             let mut t: Vec<u32> = members
                 .neighbours(c)
                 .iter()
-                .flat_map(|&i| touching[i as usize].iter().copied())
+                .flat_map(|&i| touching.neighbours(i as usize).iter().copied())
                 .collect();
             t.sort_unstable();
             t.dedup();
@@ -116,7 +140,8 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
     mapped.into_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
 }
 
-/// Smooths `mesh` (`face_counts[k]`: the faces of edge `k`, see
+/// Smooths `mesh` (its vertex `i` touching the samples of row `i` of `touching`; `mesh.touching`
+/// is not read; `face_counts[k]`: the faces of edge `k`, see
 /// [`crate::types::edges_and_face_counts`]) for `iterations` (paper: 5), merges vertices closer than `merge_distance`
 /// (paper: 25 % of the input's mean edge length) into their centroid, drops degenerate and
 /// duplicate faces (collapsed faces leave their edge as an isolated edge), and sets each radius
@@ -125,6 +150,7 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
 /// per-element maps and sorts of unique keys; the merge's greedy pass runs in index order.
 pub fn postprocess(
     mesh: &MedialMesh,
+    touching: &Adjacency,
     face_counts: &[u32],
     iterations: usize,
     merge_distance: f64,
@@ -133,20 +159,32 @@ pub fn postprocess(
     let mut smoothed = mesh.centres.clone();
     umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
     let (cluster, count) = merge_clusters(&smoothed, merge_distance);
-    let mut sum = vec![DVec3::ZERO; count];
-    let mut size = vec![0usize; count];
-    for (i, &c) in cluster.iter().enumerate() {
-        sum[c as usize] += smoothed[i];
-        size[c as usize] += 1;
-    }
-    let centres: Vec<DVec3> = sum.iter().zip(&size).map(|(s, &k)| *s / k as f64).collect();
-    let touching = merge_touching(&mesh.touching, &cluster, count);
-    let radii: Vec<f64> = centres.par_iter().zip(&touching).with_min_len(256).map(|(&c, t)| radius_at(c, t)).collect();
-    let faces = remap_faces(&mesh.faces, &cluster);
-    // The remapped edges already contain every edge of the remapped faces (`mesh.edges` holds
-    // all face edges), so they alone give the new edge list.
-    let old_edges: Vec<[u32; 2]> = mesh.edges.par_iter().map(|e| e.map(|v| cluster[v as usize])).collect();
-    let edges = edges_with_isolated(&[], &old_edges);
+    // Vertices (centroids, touching unions, radii) and connectivity are independent.
+    let ((centres, touching, radii), (faces, edges)) = rayon::join(
+        || {
+            let mut sum = vec![DVec3::ZERO; count];
+            let mut size = vec![0usize; count];
+            for (i, &c) in cluster.iter().enumerate() {
+                sum[c as usize] += smoothed[i];
+                size[c as usize] += 1;
+            }
+            let centres: Vec<DVec3> = sum.iter().zip(&size).map(|(s, &k)| *s / k as f64).collect();
+            let touching = merge_touching(touching, &cluster, count);
+            let radii: Vec<f64> = centres.par_iter().zip(&touching).with_min_len(256).map(|(&c, t)| radius_at(c, t)).collect();
+            (centres, touching, radii)
+        },
+        || {
+            // The remapped edges already contain every edge of the remapped faces (`mesh.edges`
+            // holds all face edges), so they alone give the new edge list.
+            rayon::join(
+                || remap_faces(&mesh.faces, &cluster),
+                || {
+                    let old_edges: Vec<[u32; 2]> = mesh.edges.par_iter().map(|e| e.map(|v| cluster[v as usize])).collect();
+                    edges_with_isolated(&[], &old_edges)
+                },
+            )
+        },
+    );
     MedialMesh { centres, radii, edges, faces, touching }
 }
 
@@ -178,7 +216,7 @@ mod tests {
     #[test]
     fn smoothing_keeps_plane_and_rim() {
         let m = grid(6, 1.0);
-        let out = postprocess(&m, &face_counts(&m), 5, 0.0, &|c: DVec3, _: &[u32]| c.z.abs() + 1.0);
+        let out = postprocess(&m, &Adjacency::from_rows(&m.touching), &face_counts(&m), 5, 0.0, &|c: DVec3, _: &[u32]| c.z.abs() + 1.0);
         assert_eq!(out.len(), 36);
         // All stay in the plane, corners stay, rim vertices slide along their straight rim only
         // (the umbrella over all neighbours would pull them about 0.5 inwards).
@@ -193,7 +231,7 @@ mod tests {
         let mut m = grid(3, 1.0);
         // Move vertex 4 (centre) next to vertex 0: faces using both collapse.
         m.centres[4] = DVec3::new(0.05, 0.05, 0.0);
-        let out = postprocess(&m, &face_counts(&m), 0, 0.2, &|_, _| 1.0);
+        let out = postprocess(&m, &Adjacency::from_rows(&m.touching), &face_counts(&m), 0, 0.2, &|_, _| 1.0);
         assert_eq!(out.len(), 8);
         assert!(out.faces.len() < m.faces.len());
         assert!(out.faces.iter().all(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2]));
