@@ -1,9 +1,13 @@
 //! OpenCascade verdict on the STEP files (tests/reference/check_step.py): exactly one valid
-//! closed solid, tolerances at most 1e-6, volume within 0.5 % of the limit surface STL. Skipped
-//! with a message when tests/reference/.venv has no OpenCascade (sh tests/reference/setup_occ.sh).
+//! closed solid, tolerances at most 1e-6, volume within 0.5 % of the limit surface STL, for
+//! the plate and Y cages and the automatic top3d cantilever reconstruction (whose file text is
+//! also checked: every edge used twice in opposite directions). Skipped with a message when
+//! tests/reference/.venv has no OpenCascade (sh tests/reference/setup_occ.sh).
 
 #[path = "../../solid/tests/common/mod.rs"]
 mod cages;
+mod reconstruction;
+mod topology;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -11,6 +15,7 @@ use std::process::Command;
 use medialcad_cad::{write_limit_stl, write_step, StepOptions};
 use medialcad_mesh::io::read_stl;
 use medialcad_solid::{build_solid, SolidOptions};
+use reconstruction::reconstructed_solid;
 
 fn reference_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/reference")
@@ -58,6 +63,17 @@ fn check_solid(
     presubdivide: u32,
 ) -> f64 {
     let solid = build_solid(cage, &SolidOptions::default()).expect("solid");
+    check_control(python, dir, &solid, name, presubdivide)
+}
+
+/// [`check_solid`] of a built solid.
+fn check_control(
+    python: &Path,
+    dir: &Path,
+    solid: &medialcad_solid::Solid,
+    name: &str,
+    presubdivide: u32,
+) -> f64 {
     let (step, stl) = (
         dir.join(format!("{name}.step")),
         dir.join(format!("{name}.stl")),
@@ -77,7 +93,11 @@ fn check_solid(
     );
     assert_eq!(v["read"], true, "{name}");
     assert_eq!(v["valid"], true, "{name}");
-    assert_eq!(v["solids"], 1, "{name}");
+    assert_eq!(
+        v["solids"], 1,
+        "{name}: the STEP holds {} disjoint solids, not one",
+        v["solids"]
+    );
     assert_eq!(v["shells"], 1, "{name}");
     assert_eq!(v["closed"], true, "{name}");
     assert_eq!(v["faces"], summary.faces, "{name}");
@@ -108,6 +128,22 @@ fn opencascade_reads_plate_and_y_junction_as_one_valid_closed_solid() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn the_top3d_cantilever_reconstruction_is_one_valid_closed_solid() {
+    let solid = reconstructed_solid("cantilever_top3d/cantilever_60x4x20.stl");
+    // The file text first (no OpenCascade needed): edges used twice in opposite directions.
+    let text = medialcad_cad::step_text(&solid.control, &StepOptions::default()).expect("step");
+    let (_, _, solids) = topology::check_topology(&text);
+    assert_eq!(
+        solids, 1,
+        "the cantilever reconstruction is {solids} disjoint solids, not one"
+    );
+    let Some(python) = occ_python() else { return };
+    let dir = std::env::temp_dir().join(format!("medialcad-occ-cantilever-{}", std::process::id()));
+    check_control(&python, &dir, &solid, "cantilever", 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A square ring prism: outer half-width `a`, inner `b`, height `h` on z = 0 (volume
 /// 4 (a² - b²) h); its top and bottom are planar faces with a hole.
 fn ring(a: f64, b: f64, h: f64) -> medialcad_mesh::TriMesh {
@@ -115,7 +151,11 @@ fn ring(a: f64, b: f64, h: f64) -> medialcad_mesh::TriMesh {
     let mut positions = Vec::new();
     for z in [h, 0.0] {
         for s in [a, b] {
-            positions.extend(square.iter().map(|&(x, y)| glam::DVec3::new(s * x, s * y, z)));
+            positions.extend(
+                square
+                    .iter()
+                    .map(|&(x, y)| glam::DVec3::new(s * x, s * y, z)),
+            );
         }
     }
     // Top outer 0..4, top inner 4..8, bottom outer 8..12, bottom inner 12..16.
@@ -168,6 +208,9 @@ fn opencascade_reads_extra_planar_bodies_as_valid_closed_solids() {
     assert_eq!(summary.planar_faces, 16);
     assert_eq!(v["faces"], summary.faces + 16);
     assert!(v["max_tolerance"].as_f64().expect("tolerance") <= 1e-6);
-    assert!((volume / expected - 1.0).abs() < 0.005, "{volume} vs {expected}");
+    assert!(
+        (volume / expected - 1.0).abs() < 0.005,
+        "{volume} vs {expected}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
