@@ -10,13 +10,16 @@ runs; the load average before each run is recorded. Writes reports/bench_topopt.
 
 pytopo3d runs with its defaults on the same grid (its own filter, which misses neighbours, so it
 stops after fewer iterations: compare the time per iteration); medialcad runs
-studies/cantilever_top3d.toml (top3d's filter, OC, direct solver).
+studies/cantilever_top3d.toml (top3d's filter, OC, direct solver: nested-dissection Cholesky,
+refactorized every iteration). The 1M-element row's peak memory is the largest resident set of
+the child processes (getrusage), i.e. that run's.
 """
 
 import argparse
 import csv
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -103,13 +106,17 @@ def main():
                 "load_average": " ".join(f"{r[2]:.1f}" for r in runs),
             })
         speedup = rows[1]["per_iteration_s"] / rows[0]["per_iteration_s"]
-        rows[0]["notes"] = f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x)"
+        rows[0]["notes"] = (
+            f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x); nested-dissection Cholesky "
+            "refactorized per iteration (symbolic analysis once); wall time including start-up and output"
+        )
         rows[1]["notes"] = "stock filter (misses neighbours), scipy/pypardiso direct solve"
         big = tmp / "big.toml"
         nx, ny, nz = 200, 100, 50
         big.write_text(BIG_STUDY.format(nx=nx, ny=ny, nz=nz, loops=args.big_loops))
         la = load_average()
         wall, loop, its = run_medialcad(args.medialcad, big, tmp / "big")
+        peak_gb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024 / 1e9
         rows.append({
             "case": f"box cantilever {nx}x{ny}x{nz} ({nx * ny * nz:,} elements)",
             "code": "medialcad (MGCG)",
@@ -118,7 +125,7 @@ def main():
             "total_s": round(wall, 1),
             "per_iteration_s": round(loop / its, 2),
             "load_average": f"{la:.1f}",
-            "notes": "grid rounded up to 200x104x56 for the multigrid (3.6M dofs, 9.1 GB peak); per iteration = "
+            "notes": f"grid rounded up to 200x104x56 for the multigrid (3.6M dofs, {peak_gb:.1f} GB peak); per iteration = "
             "optimization loop time (with the final 1e-8 solve) / iterations, setup and output excluded; one run",
         })
     out = Path(args.output)

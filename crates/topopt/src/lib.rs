@@ -1,5 +1,6 @@
 //! 3D SIMP topology optimization on a voxel grid (design proposals from a design space), after
-//! Liu & Tovar 2014 (top3d) and Andreassen et al. 2011 (88-line filter and OC).
+//! Liu & Tovar 2014 (top3d) and Andreassen et al. 2011 (88-line filter and OC), with MMA
+//! (Svanberg 1987) and the Heaviside projection of Wang, Lazarov & Sigmund 2011 as options.
 
 pub mod block;
 pub mod error;
