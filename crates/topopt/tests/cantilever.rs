@@ -85,14 +85,14 @@ fn cantilever_with_tip_skew(skew: f64) -> SimpProblem {
     SimpProblem { grid, roles: vec![ElementRole::Design; grid.n_elements()], fixed, load_cases: vec![(1.0, force)] }
 }
 
-/// The full run (200 OC iterations, 110-145 s on 2 cores shared with other jobs, load average
+/// The full run (200 OC iterations, 25-85 s on 2 cores shared with other jobs, load average
 /// 5 to 8, direct solver): `cargo test --release -p medialcad-topopt --test cantilever --
 /// --ignored`. It stops at maxloop with change 0.010-0.03: the OC steps are those of top3d, but
 /// the y-symmetric problem leaves its symmetric saddle by round-off, later here than in the
 /// reference runs (largest changes around iterations 70-100), so tolx is not reached by 200;
-/// the next test breaks the symmetry at the reference runs' round-off level and converges.
+/// the next test breaks the symmetry by a small skew and converges.
 #[test]
-#[ignore = "full 60x4x20 optimization, 110-145 s; the reduced test below always runs"]
+#[ignore = "full 60x4x20 optimization, 25-85 s; the reduced test below always runs"]
 fn top3d_cantilever_matches_reference() {
     check_against_reference(&cantilever());
 }
@@ -104,7 +104,7 @@ fn top3d_cantilever_matches_reference() {
 /// iterations); with the nested-dissection order 1e-11, 1e-10 and 1e-6 end at 200 iterations
 /// with the change near 0.011, all still within the reference checks.
 #[test]
-#[ignore = "full 60x4x20 optimization, about 150 s"]
+#[ignore = "full 60x4x20 optimization, 25-80 s"]
 fn top3d_cantilever_converges_once_symmetry_is_broken() {
     let result = check_against_reference(&cantilever_with_tip_skew(1e-8));
     assert!(result.converged, "{} iterations", result.history.len());
