@@ -14,9 +14,6 @@
 //! degenerate medial axes clean: the poles of a sphere scatter around its centre after
 //! pre-smoothing, but each pole ball lies inside the welded centre balls, so none is added.
 
-use std::num::NonZeroUsize;
-
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
@@ -25,15 +22,13 @@ use crate::types::add_isolated_edges;
 use crate::voronoi::Voronoi;
 
 /// Welded balls tried as containers of a pole ball: the nearest centres to the pole.
-const NEAREST: NonZeroUsize = match NonZeroUsize::new(8) {
-    Some(k) => k,
-    None => unreachable!(),
-};
+const NEAREST: usize = 8;
 
 /// Adds to the `welded` surface (its mesh, vertex tetrahedra and edge face counts kept up to
 /// date) the inner poles (`poles[s]`: the pole tetrahedron of sample `s`) of the samples no
-/// vertex of the mesh touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among the 8 nearest centres
-/// contains up to `tolerance` (`|p - c| + r_p <= r + tolerance`), with the edges of
+/// vertex of the mesh touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among the
+/// 8 nearest centres (found on a [`crate::near::CellGrid`] with cells of side `tolerance`) contains
+/// up to `tolerance` (`|p - c| + r_p <= r + tolerance`), with the edges of
 /// `surface_edges` between two such samples as isolated edges. Returns the number of samples
 /// filled. Deterministic: samples in index order.
 pub fn add_uncovered_poles(
@@ -58,21 +53,16 @@ pub fn add_uncovered_poles(
     if candidates.is_empty() {
         return 0;
     }
-    let contained: Vec<bool> = if mesh.centres.is_empty() {
-        vec![false; candidates.len()]
-    } else {
-        let coords: Vec<[f64; 3]> = mesh.centres.iter().map(|c| c.to_array()).collect();
-        let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
-        candidates
+    let contained: Vec<bool> = match crate::near::CellGrid::new(&mesh.centres, tolerance.max(f64::MIN_POSITIVE)) {
+        None => vec![false; candidates.len()],
+        Some(grid) => candidates
             .par_iter()
             .map(|&s| {
                 let t = poles[s].map_or(0, |t| t as usize);
                 let (p, rp) = (vor.centres[t], vor.radii[t]);
-                tree.nearest_n::<SquaredEuclidean>(&p.to_array(), NEAREST)
-                    .iter()
-                    .any(|nn| nn.distance.sqrt() + rp <= mesh.radii[nn.item as usize] + tolerance)
+                grid.nearest(p, NEAREST).iter().any(|&(d2, c)| d2.sqrt() + rp <= mesh.radii[c as usize] + tolerance)
             })
-            .collect()
+            .collect(),
     };
     for (&s, &inside) in candidates.iter().zip(&contained) {
         covered[s] = inside;
