@@ -26,6 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::containment::{containment, SpaceShape};
 use crate::pipeline::{write_reconstruction, PreparedSurface, ReconstructOptions, Reconstruction};
+use crate::union::fe_solid;
 use crate::run::{number, part_fe, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
 use crate::study::LoadedStudy;
 use crate::ExploreError;
@@ -167,6 +168,8 @@ pub struct StudyContext<'a> {
     pub surface: &'a PreparedSurface,
     pub proposal_part: &'a TriMesh,
     pub bodies: &'a [(String, TriMesh)],
+    /// The design-space surface every part is clipped to before FE, when the study asks.
+    pub clip: Option<&'a TriMesh>,
     pub reconstruction: &'a Reconstruction,
     pub options: &'a ReconstructOptions,
     pub element_size: f64,
@@ -192,6 +195,7 @@ impl StudyContext<'_> {
             element_size,
             space: self.space,
             bodies: self.bodies,
+            clip: self.clip,
             containment_samples: CONTAINMENT_SAMPLES,
             scratch,
             counter: AtomicUsize::new(0),
@@ -223,9 +227,11 @@ impl StudyContext<'_> {
             limit: built.limit,
         };
         write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
-        let part = crate::run::with_bodies(model, &result.limit, self.bodies)?;
+        let part = fe_solid(model, &result.limit, self.bodies, self.clip)?;
+        if !self.bodies.is_empty() || part.report.part.resolved {
+            write_stl(out.join("union.stl"), &part.solid, StlFormat::Binary)?;
+        }
         if !self.bodies.is_empty() {
-            write_stl(out.join("union.stl"), &part, StlFormat::Binary)?;
             write_step_with_bodies(out.join("model.step"), &result.solid.control, self.bodies, &self.options.step)?;
         }
         let parameter_edits: Vec<_> = designer.edits_for(values)?.edits.split_off(self.options.edits.edits.len());
@@ -238,9 +244,9 @@ impl StudyContext<'_> {
         );
         let text = design::edits_toml(&header, &self.reconstruction.base_cage, &self.options.solid, self.study.study.reconstruction.edits.as_deref(), &parameter_edits)?;
         write_text(&out.join("edits.toml"), &text)?;
-        let cases = part_fe(&self.study.fe_model, &part, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
+        let cases = part_fe(&self.study.fe_model, &part.solid, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
-        let contained = containment(&part, self.space, CONTAINMENT_SAMPLES);
+        let contained = containment(&part.union, self.space, CONTAINMENT_SAMPLES);
         Ok(rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())))
     }
 }

@@ -25,7 +25,7 @@ use serde::Serialize;
 use crate::containment::{containment, Containment, SpaceShape};
 use crate::kept::RegionCoverage;
 use crate::nondesign::{non_design, non_design_markdown};
-use crate::union::union_all;
+use crate::union::fe_solid;
 use crate::pictures;
 use crate::pipeline::{prepare_surface, reconstruct, write_reconstruction, ReconstructOptions};
 use crate::study::{DesignSpace, LoadedStudy};
@@ -59,6 +59,8 @@ pub struct StudyReport {
     pub rows: Vec<TableRow>,
     /// Every design-space boundary region with its covered fraction and whether it was kept.
     pub non_design: Vec<RegionCoverage>,
+    /// How the proposal and the reconstruction were made one solid each for FE.
+    pub solids: Vec<(String, crate::union::UnionReport)>,
     pub time_s: f64,
 }
 
@@ -141,12 +143,16 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
         .unwrap_or_else(|| default_target_size(&[("design".to_string(), surface.repaired.clone())]));
     progress.begin("non-design regions", None);
     let nd = non_design(&study.study.non_design, &space_surface, &surface.repaired, element_size)?;
-    let (proposal_part, reconstruction_part) = (
-        with_bodies("proposal", &surface.repaired, &nd.bodies[..nd.given])?,
-        with_bodies("reconstruction", &result.limit, &nd.bodies)?,
-    );
+    progress.end();
+    progress.begin("solids for FE", None);
+    let clip = study.study.fe.clip_reconstruction.then_some(&space_surface);
+    let proposal_solid = fe_solid("proposal", &surface.repaired, &nd.bodies[..nd.given], None)?;
+    let reconstruction_solid = fe_solid("reconstruction", &result.limit, &nd.bodies, clip)?;
+    let (proposal_part, reconstruction_part) = (&proposal_solid.solid, &reconstruction_solid.solid);
+    if !nd.bodies.is_empty() || reconstruction_solid.report.part.resolved {
+        write_stl(dir.join("reconstruction/union.stl"), reconstruction_part, StlFormat::Binary)?;
+    }
     if !nd.bodies.is_empty() {
-        write_stl(dir.join("reconstruction/union.stl"), &reconstruction_part, StlFormat::Binary)?;
         write_step_with_bodies(dir.join("reconstruction/model.step"), &result.solid.control, &nd.bodies, &options.step)?;
     }
     progress.end();
@@ -155,19 +161,22 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
             .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))
     };
     progress.begin("containment", None);
-    let proposal_containment = containment(&proposal_part, &space, CONTAINMENT_SAMPLES);
-    let reconstruction_containment = containment(&reconstruction_part, &space, CONTAINMENT_SAMPLES);
+    let proposal_containment = containment(&proposal_solid.union, &space, CONTAINMENT_SAMPLES);
+    let reconstruction_containment = containment(&reconstruction_solid.union, &space, CONTAINMENT_SAMPLES);
     progress.end();
-    let proposal = rows("proposal", &fe("proposal", &proposal_part)?, space_volume, &proposal_containment, None);
-    let reconstruction = rows("reconstruction", &fe("reconstruction", &reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
+    let proposal = rows("proposal", &fe("proposal", proposal_part)?, space_volume, &proposal_containment, None);
+    let reconstruction = rows("reconstruction", &fe("reconstruction", reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
-    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part: &proposal_part, bodies: &nd.bodies, reconstruction: &result, options: &options, element_size, rows: &all };
+    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, clip, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
     all.extend(extras.iter().flat_map(|e| e.rows.clone()));
 
     progress.begin("report", None);
     write_table_csv(&dir.join("table.csv"), &all)?;
+    let solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
     let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd);
+    markdown.push_str("\nSolids for FE (manifold-rust Booleans):\n\n");
+    solids.iter().for_each(|(name, r)| markdown.push_str(&r.markdown(name)));
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
     write_text(&dir.join("table.md"), &markdown)?;
     let mut figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
@@ -178,7 +187,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, time_s: start.elapsed().as_secs_f64() };
+    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, solids, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
 }
@@ -189,15 +198,6 @@ pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_di
     let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
     let fe_surface = isotropic_remesh(mesh, &remesh)?.mesh;
     Ok(run_fe(model, &[("design".to_string(), fe_surface)], out_dir, progress)?.cases)
-}
-
-/// `part` joined with the non-design `bodies` (the part itself when there are none).
-pub(crate) fn with_bodies(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)]) -> Result<TriMesh, ExploreError> {
-    if bodies.is_empty() {
-        return Ok(part.clone());
-    }
-    let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, part)).chain(bodies.iter().map(|(n, m)| (n.as_str(), m))).collect();
-    union_all(&parts)
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.

@@ -93,6 +93,12 @@ fn one() -> f64 {
 pub struct FeSpec {
     /// Path of the FE model (`fe_models/*.toml`).
     pub model: PathBuf,
+    /// Intersect each reconstruction with the design space before FE (default false; the
+    /// non-design bodies are joined afterwards, and containment is measured before), e.g. so
+    /// that a reconstruction that fills a pin or bolt bore leaves the bore to the FE loads and
+    /// fixtures. The proposal is taken as it is.
+    #[serde(default)]
+    pub clip_reconstruction: bool,
 }
 
 /// A study with its paths resolved against the study file's folder, and its FE model loaded.

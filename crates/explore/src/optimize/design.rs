@@ -185,6 +185,8 @@ pub struct Designer<'a> {
     pub space: &'a SpaceShape,
     /// Non-design bodies joined to every design for FE and containment.
     pub bodies: &'a [(String, TriMesh)],
+    /// The design-space surface every design is clipped to before FE, when the study asks.
+    pub clip: Option<&'a TriMesh>,
     pub containment_samples: usize,
     /// Where FE runs of evaluations write their results (one subfolder each, removed after).
     pub scratch: PathBuf,
@@ -211,16 +213,16 @@ impl Designer<'_> {
     /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
         let start = Instant::now();
-        let part = crate::run::with_bodies("design", &built.limit, self.bodies)?;
+        let part = crate::union::fe_solid("design", &built.limit, self.bodies, self.clip)?;
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
-        let cases = crate::run::part_fe(&self.model, &part, self.element_size, &out, &NoProgress);
+        let cases = crate::run::part_fe(&self.model, &part.solid, self.element_size, &out, &NoProgress);
         let _ = std::fs::remove_dir_all(&out);
         let fe = start.elapsed().as_secs_f64() - union;
-        let contained = containment(&part, self.space, self.containment_samples);
+        let contained = containment(&part.union, self.space, self.containment_samples);
         let times = [0.0, union, fe, start.elapsed().as_secs_f64() - union - fe];
-        Ok(Measured { cases: cases?, containment: contained, volume: part.signed_volume(), times })
+        Ok(Measured { cases: cases?, containment: contained, volume: part.union.signed_volume(), times })
     }
 
     /// Builds and measures the design `values`.
