@@ -50,20 +50,14 @@ pub fn pole_mesh(
     radius_at: &(dyn Fn(DVec3, &[u32]) -> f64 + Sync),
 ) -> Option<(MedialMesh, usize)> {
     let n = poles.len();
-    let mut centres = vec![DVec3::ZERO; n];
-    let mut radii = vec![0.0; n];
-    let mut touching = vec![Vec::new(); n];
     let mut known: Vec<bool> = poles.iter().map(Option::is_some).collect();
     if !known.iter().any(|&k| k) {
         return None;
     }
-    for (s, pole) in poles.iter().enumerate() {
-        if let Some(t) = *pole {
-            centres[s] = vor.centres[t as usize];
-            radii[s] = vor.radii[t as usize];
-            touching[s] = crate::medial_surface::sorted_tet(del, t).to_vec();
-        }
-    }
+    let mut centres: Vec<DVec3> = poles.par_iter().map(|p| p.map_or(DVec3::ZERO, |t| vor.centres[t as usize])).collect();
+    let mut radii: Vec<f64> = poles.par_iter().map(|p| p.map_or(0.0, |t| vor.radii[t as usize])).collect();
+    let mut touching: Vec<Vec<u32>> =
+        poles.par_iter().map(|p| p.map_or_else(Vec::new, |t| crate::medial_surface::sorted_tet(del, t).to_vec())).collect();
     let filled = known.iter().filter(|&&k| !k).count();
     let mut missing: Vec<usize> = (0..n).filter(|&s| !known[s]).collect();
     while !missing.is_empty() {
