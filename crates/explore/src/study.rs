@@ -151,10 +151,55 @@ pub fn load_study(path: &Path) -> Result<LoadedStudy, ExploreError> {
         return Err(err(message));
     }
     let fe_model = medialcad_fem::model::load_model(&study.fe.model)?;
+    check_geometry(&study, &fe_model).map_err(err)?;
     let name = study
         .name
         .clone()
         .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()))
         .unwrap_or_else(|| "study".into());
     Ok(LoadedStudy { name, study, fe_model })
+}
+
+/// Checks on the geometry that need no reconstruction: the proposal must lie in the design
+/// space's bounding box at its scale (a proposal in metres in a design space in millimetres is an
+/// error), and every selector a fixture or load uses must select a triangle of the proposal, of a
+/// given body or of the design-space surface (all corners inside the predicate, as the FE model
+/// selects faces), so that a selector that selects nothing is reported before any long stage.
+fn check_geometry(study: &Study, model: &medialcad_fem::model::FeModel) -> Result<(), String> {
+    use glam::DVec3;
+    use medialcad_mesh::io::read_tri_mesh;
+    let read = |p: &Path| read_tri_mesh(p).map_err(|e| format!("{}: {e}", p.display()));
+    let mut proposal = read(&study.proposal.file)?;
+    let t = DVec3::from_array(study.proposal.translate);
+    proposal.positions.iter_mut().for_each(|v| *v = *v * study.proposal.scale + t);
+    let space = match &study.design_space {
+        DesignSpace::Box { min, max } => medialcad_mesh::primitives::box_mesh(DVec3::from_array(*min), DVec3::from_array(*max)),
+        DesignSpace::File(f) => read(f)?,
+    };
+    let (Some((plo, phi)), Some((slo, shi))) = (proposal.bbox(), space.bbox()) else {
+        return Err("the proposal or the design space has no vertices".into());
+    };
+    let ratio = plo.distance(phi) / slo.distance(shi);
+    let overlap = (phi.min(shi) - plo.max(slo)).max(DVec3::ZERO);
+    if !(0.05..=2.0).contains(&ratio) || overlap.element_product() < 0.25 * (phi - plo).element_product() {
+        return Err(format!(
+            "the proposal (bounding box {plo:.4} to {phi:.4}, after scale and translate) does not lie in the design space ({slo:.4} to {shi:.4}): wrong units (proposal.scale) or frame (proposal.translate)?"
+        ));
+    }
+    let mut surfaces = vec![proposal, space];
+    surfaces.extend(crate::nondesign::given_bodies(&study.non_design).map_err(|e| e.to_string())?.into_iter().map(|(_, m)| m));
+    let uses = model.fixtures.iter().map(|f| (f.selector.as_str(), "a fixture".to_string())).chain(
+        model.load_cases.iter().flat_map(|c| c.loads.iter().map(move |l| (l.selector(), format!("load case '{}'", c.name)))),
+    );
+    for (name, user) in uses {
+        let Some(selector) = model.selectors.get(name) else { continue };
+        if matches!(selector, medialcad_fem::select::Selector::Body(_)) {
+            continue;
+        }
+        let hits = |m: &medialcad_mesh::TriMesh| (0..m.triangles.len()).any(|f| m.corners(f).iter().all(|&p| selector.contains(p)));
+        if !surfaces.iter().any(hits) {
+            return Err(format!("selector '{name}' of {user} selects no face of the proposal, the non-design bodies or the design space"));
+        }
+    }
+    Ok(())
 }

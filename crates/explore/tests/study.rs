@@ -40,3 +40,44 @@ fn inverted_box_is_rejected() {
     let e = load_study(&write_study("box.toml", &text)).unwrap_err().to_string();
     assert!(e.contains("design_space"), "{e}");
 }
+
+/// An FE model whose stress unit does not match its length and force units is rejected when
+/// the study is loaded, naming the units.
+#[test]
+fn unit_mismatch_in_the_fe_model_is_named() {
+    let dir = common::repo().join("target").join("study-tests");
+    let model = std::fs::read_to_string(common::repo().join("fe_models/cantilever_box.toml")).unwrap().replace("length = \"mm\"", "length = \"m\"");
+    common::write_study(&dir, "metre_model.toml", &model);
+    let text = GOOD.replace("../../fe_models/cantilever_box.toml", "metre_model.toml");
+    let e = load_study(&write_study("units.toml", &text)).unwrap_err().to_string();
+    assert!(e.contains("MPa") || e.contains("unit"), "{e}");
+}
+
+/// A proposal in metres in a design space in millimetres (a scale mismatch) is an error on load.
+#[test]
+fn proposal_at_the_wrong_scale_is_rejected() {
+    let text = GOOD.replace("[fe]", "scale = 0.001\n[fe]");
+    let e = load_study(&write_study("scale.toml", &text)).unwrap_err().to_string();
+    assert!(e.contains("does not lie in the design space") && e.contains("units"), "{e}");
+}
+
+/// A load selector that selects no face of the proposal, the bodies or the design space is named
+/// with its load case when the study is loaded.
+#[test]
+fn load_selector_that_selects_nothing_is_named() {
+    let dir = common::repo().join("target").join("study-tests");
+    let model = std::fs::read_to_string(common::repo().join("fe_models/cantilever_box.toml")).unwrap().replace("point = [100.0, 0.0, 0.0]", "point = [130.0, 0.0, 0.0]");
+    common::write_study(&dir, "far_load_model.toml", &model);
+    let text = GOOD.replace("../../fe_models/cantilever_box.toml", "far_load_model.toml");
+    let e = load_study(&write_study("far_load.toml", &text)).unwrap_err().to_string();
+    assert!(e.contains("free_end") && e.contains("tip_down") && e.contains("selects no face"), "{e}");
+}
+
+/// Every shipped study file loads (files, FE model, units, selectors).
+#[test]
+fn shipped_studies_load() {
+    let dir = common::repo().join("studies");
+    for name in ["plate_holes.toml", "plate_holes_optimize.toml", "ge_bracket.toml"] {
+        load_study(&dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
