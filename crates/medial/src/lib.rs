@@ -148,8 +148,6 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         )
     });
     let points = &smoothed.positions;
-    // TetGen runs on one thread under its lock: the work that does not need the tetrahedra
-    // (normals and BVH of the inside test, the mean edge length) runs on the others meanwhile.
     let mean_edge = mean_length(&surface.positions, &surface_edges);
     // TetGen runs on one thread under its lock: the normals and the BVH of the inside test, which
     // do not need the tetrahedra, are built on the other threads meanwhile.
