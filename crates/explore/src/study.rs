@@ -142,7 +142,7 @@ pub fn load_study(path: &Path) -> Result<LoadedStudy, ExploreError> {
         return Err(err("proposal: scale must be positive and translate finite".into()));
     }
     if let DesignSpace::Box { min, max } = &study.design_space {
-        if (0..3).any(|i| !(min[i] < max[i])) {
+        if (0..3).any(|i| min[i].partial_cmp(&max[i]) != Some(std::cmp::Ordering::Less)) {
             return Err(err(format!("design_space: box min {min:?} must be below max {max:?}")));
         }
     }
