@@ -70,6 +70,9 @@ pub(crate) struct Local {
     pub rim_shape: RimShape,
     pub rim_scale: f64,
     pub dilation: f64,
+    /// The cage stage hints that the sheet reaches the proposal's outline here: the rim keeps
+    /// the outline's corners (see `rim::interpolate_along`).
+    pub outline: bool,
 }
 
 impl SolidOptions {
@@ -94,6 +97,7 @@ impl SolidOptions {
                 .or(hint.map(|h| h.reach))
                 .unwrap_or(self.rim_scale),
             dilation: g.and_then(|g| g.dilation).unwrap_or(self.dilation),
+            outline: hint.is_some(),
         }
     }
 

@@ -95,20 +95,96 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
         profile.chain = profile_vertices(cx, profile, out)?;
     }
     let s = cx.segments as usize;
-    for (f, [start, end]) in edges {
-        let oriented = |(id, forward): (usize, bool)| {
-            let mut chain = profiles[id].chain.clone();
-            if !forward {
-                chain.reverse();
-            }
-            chain
-        };
-        let (pp, pq) = (oriented(start), oriented(end));
+    let oriented = |(id, forward): (usize, bool)| {
+        let mut chain = profiles[id].chain.clone();
+        if !forward {
+            chain.reverse();
+        }
+        chain
+    };
+    let strips: Vec<(usize, Vec<u32>, Vec<u32>)> = edges
+        .into_iter()
+        .map(|(f, [start, end])| (f, oriented(start), oriented(end)))
+        .collect();
+    // Outward direction and radius at the inner rim vertices of outline profiles.
+    let mut outline: BTreeMap<u32, (DVec3, f64)> = BTreeMap::new();
+    for pr in profiles
+        .iter()
+        .filter(|p| cx.local[p.vertex as usize].outline)
+    {
+        for &c in &pr.chain[1..pr.chain.len() - 1] {
+            outline.insert(
+                c,
+                (
+                    pr.outward.normalize_or_zero(),
+                    cx.radius[pr.vertex as usize],
+                ),
+            );
+        }
+    }
+    interpolate_along(&strips, &outline, out);
+    for (f, pp, pq) in strips {
         for j in 0..s {
             out.face(vec![pq[j], pp[j], pp[j + 1], pq[j + 1]], f);
         }
     }
     add_caps(cx, &profiles, out)
+}
+
+/// Richardson steps of [`interpolate_along`]; each shrinks the error by at least 2/3.
+const ALONG_STEPS: usize = 40;
+/// [`interpolate_along`] moves a rim vertex at most this many radii outward or along the
+/// boundary, and at most [`ALONG_INWARD`] radii inward (inward moves at concave corners run
+/// the rim into the sheet's walls).
+const ALONG_OUTWARD: f64 = 2.0;
+/// See [`ALONG_OUTWARD`].
+const ALONG_INWARD: f64 = 0.25;
+
+/// Move the inner rim vertices of the profiles in `outline` (vertex -> outward direction and
+/// radius; sheets that reach the proposal's outline) so that the uniform cubic B-spline along
+/// the boundary, (P₋ + 4P + P₊)/6, passes through where they were (`strips`: boundary edge
+/// face, the oriented chains at its start and end). With [`interpolating_controls`] across the
+/// profile, the limit surface then passes through the rim profiles instead of cutting the
+/// outline's convex corners by a sixth of the second difference. Moves are clamped (see
+/// [`ALONG_OUTWARD`]); rim vertices without two neighbours along the boundary stay.
+fn interpolate_along(
+    strips: &[(usize, Vec<u32>, Vec<u32>)],
+    outline: &BTreeMap<u32, (DVec3, f64)>,
+    out: &mut Builder,
+) {
+    let mut along: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
+    for (_, pp, pq) in strips {
+        for j in 1..pp.len().saturating_sub(1) {
+            along.entry(pp[j]).or_default().push(pq[j]);
+            along.entry(pq[j]).or_default().push(pp[j]);
+        }
+    }
+    along.retain(|v, n| n.len() == 2 && outline.contains_key(v));
+    let targets: Vec<(u32, DVec3)> = along
+        .keys()
+        .map(|&v| (v, out.positions[v as usize]))
+        .collect();
+    for _ in 0..ALONG_STEPS {
+        let step: Vec<DVec3> = targets
+            .iter()
+            .map(|&(v, target)| {
+                let n = &along[&v];
+                let at = |u: u32| out.positions[u as usize];
+                target - (at(n[0]) + 4.0 * at(v) + at(n[1])) / 6.0
+            })
+            .collect();
+        for (&(v, _), d) in targets.iter().zip(step) {
+            out.positions[v as usize] += d;
+        }
+    }
+    for &(v, target) in &targets {
+        let (o, r) = outline[&v];
+        let d = out.positions[v as usize] - target;
+        let normal = d.dot(o);
+        let tangential = (d - normal * o).clamp_length_max(ALONG_OUTWARD * r);
+        out.positions[v as usize] =
+            target + tangential + normal.clamp(-ALONG_INWARD * r, ALONG_OUTWARD * r) * o;
+    }
 }
 
 /// An error at cage vertex `v`.

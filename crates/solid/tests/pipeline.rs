@@ -4,15 +4,17 @@
 use medialcad_cage::{build_cage, CageOptions};
 use medialcad_medial::{medial_axis, MedialOptions};
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
+use medialcad_mesh::geometry::hausdorff_sampled;
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::progress::NoProgress;
 use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+use medialcad_mesh::TriMesh;
 use medialcad_solid::{build_solid, self_intersections, SolidOptions};
 
 mod common;
 
-/// Reconstruct `tests/data/analytic/NAME.stl`; returns (input volume, solid).
-fn reconstruct(name: &str) -> (f64, medialcad_solid::Solid) {
+/// Reconstruct `tests/data/analytic/NAME.stl`; returns (repaired input, solid).
+fn reconstruct(name: &str) -> (TriMesh, medialcad_solid::Solid) {
     let path = format!(
         "{}/../../tests/data/analytic/{name}.stl",
         env!("CARGO_MANIFEST_DIR")
@@ -27,13 +29,14 @@ fn reconstruct(name: &str) -> (f64, medialcad_solid::Solid) {
         .medial;
     let cage = build_cage(&medial, &remeshed, &CageOptions::default(), &NoProgress).expect("cage");
     let solid = build_solid(&cage, &SolidOptions::default()).expect("solid");
-    (repaired.signed_volume(), solid)
+    (repaired, solid)
 }
 
 #[test]
 fn automatic_cages_of_plate_and_y_junction_give_closed_solids_of_the_input_volume() {
     for (name, genus) in [("plate_holes", 2), ("y_junction", 0)] {
-        let (input, solid) = reconstruct(name);
+        let (repaired, solid) = reconstruct(name);
+        let input = repaired.signed_volume();
         common::assert_closed_oriented(&solid.control);
         assert_eq!(common::euler(&solid.control), 2 - 2 * genus, "{name}");
         let volume = solid.limit_surface().triangulate().signed_volume();
@@ -51,4 +54,24 @@ fn automatic_cages_of_plate_and_y_junction_give_closed_solids_of_the_input_volum
             "{name}"
         );
     }
+}
+
+#[test]
+fn plate_reconstruction_is_within_two_percent_of_the_diagonal_of_the_input() {
+    // Issue 5's acceptance: two-sided Hausdorff at most 2 % of the bounding-box diagonal. The
+    // plate's square corners are where a B-spline limit cuts in (its rims keep the outline's
+    // corners).
+    let (repaired, solid) = reconstruct("plate_holes");
+    let limit = solid.limit_surface().triangulate();
+    let diagonal = repaired
+        .bbox()
+        .map(|(lo, hi)| lo.distance(hi))
+        .expect("bbox");
+    let d = hausdorff_sampled(&limit, &repaired, 200_000, 7);
+    eprintln!(
+        "plate Hausdorff {:.3} = {:.2} % of the diagonal",
+        d.max,
+        100.0 * d.max / diagonal
+    );
+    assert!(d.max <= 0.02 * diagonal, "{} vs {}", d.max, 0.02 * diagonal);
 }
