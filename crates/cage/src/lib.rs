@@ -1,7 +1,8 @@
 //! From the medial surface to a coarse quad control cage with a radius per vertex (paper
 //! sections 3.3 and 3.4.2).
 //!
-//! [`build_cage`] makes the cage automatically: [`prune`] (scale axis) -> [`sheets`] (region
+//! [`build_cage`] makes the cage automatically. A 2.5D proposal (a thin slab) gets the mesh of
+//! its mid-surface ([`slab`]); otherwise: [`prune`] (scale axis) -> [`sheets`] (region
 //! growing, cut at junctions and creases, noise dropped), then two paths (chosen by the
 //! swept-ball Hausdorff within the face budget, see [`build`]): the sheet path ([`curves`]: rims,
 //! shared junction chains; [`polyline`]: fairing, resampling, corners; [`quads`]: CDT, pairing,

@@ -28,11 +28,14 @@ pub struct SlabOptions {
     pub spacing: f64,
     /// Pieces of the mid-surface below this fraction of its area are dropped.
     pub min_island: f64,
+    /// Rays with less material than this fraction of the median are left out (flaps of a few
+    /// voxels' skin, which would make a paper-thin solid).
+    pub min_radius: f64,
 }
 
 impl Default for SlabOptions {
     fn default() -> Self {
-        Self { max_aspect: 0.25, min_single_interval: 0.6, spacing: 0.5, min_island: 0.01 }
+        Self { max_aspect: 0.25, min_single_interval: 0.6, spacing: 0.5, min_island: 0.01, min_radius: 0.25 }
     }
 }
 
@@ -146,6 +149,14 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
     }
     if hit_rays == 0 || (single as f64) < options.min_single_interval * hit_rays as f64 {
         return None;
+    }
+    let mut sorted = radii.clone();
+    sorted.sort_by(f64::total_cmp);
+    let thin = options.min_radius * sorted[sorted.len() / 2];
+    for slot in node.iter_mut().filter(|n| **n != u32::MAX) {
+        if radii[*slot as usize] < thin {
+            *slot = u32::MAX;
+        }
     }
     let mut cell: Vec<bool> = (0..(ni - 1) * (nj - 1))
         .map(|c| {

@@ -82,6 +82,12 @@ pub struct AutoSpec {
     /// Depth of a kept body, measured inward from the design-space face (default h).
     #[serde(default)]
     pub thickness: Option<f64>,
+    /// Only planar design-space faces whose outward normal is one of these (within
+    /// `max_angle_deg`) may be kept, e.g. `[[-1, 0, 0]]` for the support wall of a cantilever
+    /// whose slab faces the proposal covers everywhere; empty (the default): every face and
+    /// cylinder.
+    #[serde(default)]
+    pub normals: Vec<[f64; 3]>,
 }
 
 fn yes() -> bool {
@@ -98,7 +104,7 @@ fn default_angle() -> f64 {
 
 impl Default for AutoSpec {
     fn default() -> Self {
-        Self { enabled: true, min_fraction: default_min_fraction(), distance: None, max_angle_deg: default_angle(), thickness: None }
+        Self { enabled: true, min_fraction: default_min_fraction(), distance: None, max_angle_deg: default_angle(), thickness: None, normals: Vec::new() }
     }
 }
 
@@ -119,6 +125,9 @@ impl NonDesignSpec {
             if v.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
                 return Err(format!("non_design.auto: {key} must be positive"));
             }
+        }
+        if let Some(n) = a.normals.iter().find(|n| !(DVec3::from_array(**n).is_finite() && DVec3::from_array(**n).length() > 0.0)) {
+            return Err(format!("non_design.auto: normal {n:?} must be finite and non-zero"));
         }
         for body in &mut self.bodies {
             let what = format!("non_design body '{}'", body.name);
@@ -224,7 +233,14 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
             thickness: spec.auto.thickness.unwrap_or(element_size),
             cell: distance,
         };
-        let (coverage, kept) = crate::kept::kept_regions(&crate::boundary::boundary_regions(space), proposal, &options);
+        let cos = spec.auto.max_angle_deg.to_radians().cos();
+        let allowed = |r: &crate::boundary::Region| match r.surface {
+            _ if spec.auto.normals.is_empty() => true,
+            crate::boundary::Surface::Planar { normal, .. } => spec.auto.normals.iter().any(|n| DVec3::from_array(*n).normalize_or_zero().dot(normal) >= cos),
+            crate::boundary::Surface::Cylindrical { .. } => false,
+        };
+        let candidates: Vec<_> = crate::boundary::boundary_regions(space).into_iter().filter(allowed).collect();
+        let (coverage, kept) = crate::kept::kept_regions(&candidates, proposal, &options);
         regions = coverage;
         bodies.extend(kept);
     }
