@@ -226,6 +226,7 @@ fn bad_non_design_tables_are_rejected_on_load() {
     let cases = [
         ("[non_design.auto]\nmin_fractoin = 0.1\n", "min_fractoin"),
         ("[non_design.auto]\nmin_fraction = 1.5\n", "min_fraction"),
+        ("[non_design.auto]\nnormals = [[0.0, 0.0, 0.0]]\n", "normal [0.0, 0.0, 0.0]"),
         ("[[non_design.body]]\nname = \"pad\"\nbox = { min = [0.0, 0.0, 0.0], max = [1.0, 1.0, 1.0] }\ncylinder = { centre = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1.0, length = 1.0 }\n", "'pad': give exactly one"),
         ("[[non_design.body]]\nname = \"rings\"\nfile = \"no_rings.stl\"\n", "no_rings.stl"),
         ("[[non_design.body]]\nname = \"boss\"\ncylinder = { centre = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 0.0], radius = 1.0, length = 1.0 }\n", "'boss'"),
@@ -236,4 +237,20 @@ fn bad_non_design_tables_are_rejected_on_load() {
         let e = medialcad_explore::load_study(&path).expect_err(expected).to_string();
         assert!(e.contains(expected), "{e}");
     }
+}
+
+#[test]
+fn auto_normals_keep_only_the_chosen_faces() {
+    let space = box_mesh(DVec3::ZERO, DVec3::new(20.0, 10.0, 10.0));
+    let bar = box_mesh(DVec3::new(0.0, 3.0, 3.0), DVec3::new(20.0, 7.0, 7.0));
+    let spec = |normals: Vec<[f64; 3]>| medialcad_explore::nondesign::NonDesignSpec {
+        bodies: Vec::new(),
+        auto: medialcad_explore::nondesign::AutoSpec { normals, ..Default::default() },
+    };
+    let all = medialcad_explore::nondesign::non_design(&spec(Vec::new()), &space, &bar, 1.0).expect("all faces");
+    assert_eq!(all.bodies.len(), 2, "both end faces");
+    let wall = medialcad_explore::nondesign::non_design(&spec(vec![[-2.0, 0.0, 0.0]]), &space, &bar, 1.0).expect("wall only");
+    assert_eq!(wall.bodies.len(), 1);
+    let (lo, hi) = wall.bodies[0].1.bbox().expect("bbox");
+    assert!(lo.x.abs() < 1e-12 && hi.x <= 1.0 + 1e-12, "the body on x = 0: {lo} {hi}");
 }
