@@ -139,11 +139,13 @@ min = 0.8
 max = 1.25
 start = 0.9
 
+# The plate is a slab: its rims lie on the outline, so their reach is a small fraction of r.
 [[optimization.variable]]
 kind = "rim_scale"
 groups = "sheet*"
-min = 0.6
-max = 2.0
+min = 0.02
+max = 0.5
+start = 0.1
 
 [sweep]
 fe = { element_size = 6.0, element = "tet4" }
@@ -183,7 +185,7 @@ fn plate_optimization_improves_within_limits_and_reruns_identically() {
     let value = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
     for r in &rows {
         let (s, rim) = (value(r, "radius_scale:all"), value(r, "rim_scale:sheet*"));
-        assert!((0.8..=1.25).contains(&s) && (0.6..=2.0).contains(&rim), "{r:?}");
+        assert!((0.8..=1.25).contains(&s) && (0.02..=0.5).contains(&rim), "{r:?}");
         if r[col("feasible")] == "true" {
             assert!(value(r, "outside_volume_fraction") <= 0.03, "{r:?}");
         }
