@@ -191,7 +191,12 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     };
     let segmentation = segment_sheets(&mid, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
     let curves = extract_curves(&mid, &segmentation, options.junction_reach);
-    let (path, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), options, progress)?;
+    // The automatic size is the face budget itself (a slab has no tube strips to leave room for).
+    let sized = match options.size {
+        CageSize::Auto => CageOptions { size: CageSize::Faces(((options.auto_face_fraction * surface.triangles.len() as f64).floor() as usize).max(1)), ..options.clone() },
+        _ => options.clone(),
+    };
+    let (path, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
     if path.mesh.faces.is_empty() {
         return Ok(None);
     }
