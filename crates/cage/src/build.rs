@@ -153,7 +153,7 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     progress.end();
     let (sheet_path, edge) = sheet_quads(&pruned, &segmentation, &curves, surface.triangles.len(), options, progress)?;
     let budget = match options.size {
-        CageSize::Auto => Some(((options.auto_face_fraction * surface.triangles.len() as f64).floor() as usize).max(1)),
+        CageSize::Auto => Some(auto_budget(options, surface)),
         CageSize::EdgeLength(_) => None,
         CageSize::Faces(n) => Some(n),
     };
@@ -193,7 +193,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     let curves = extract_curves(&mid, &segmentation, options.junction_reach);
     // The automatic size is the face budget itself (a slab has no tube strips to leave room for).
     let sized = match options.size {
-        CageSize::Auto => CageOptions { size: CageSize::Faces(((options.auto_face_fraction * surface.triangles.len() as f64).floor() as usize).max(1)), ..options.clone() },
+        CageSize::Auto => CageOptions { size: CageSize::Faces(auto_budget(options, surface)), ..options.clone() },
         _ => options.clone(),
     };
     let (path, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
@@ -206,6 +206,11 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     let hint = RimHint { rectangular: true, reach: options.slab_rim_reach };
     cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
     Ok(Some(cage))
+}
+
+/// The face budget of [`CageSize::Auto`]: `auto_face_fraction` of the surface's triangles.
+fn auto_budget(options: &CageOptions, surface: &TriMesh) -> usize {
+    ((options.auto_face_fraction * surface.triangles.len() as f64).floor() as usize).max(1)
 }
 
 /// The cage of the module docs' criterion among `cages` (the sheet path's first).

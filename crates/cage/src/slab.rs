@@ -43,16 +43,13 @@ impl Default for SlabOptions {
 /// the module docs; of several axes the thinnest), else `None`: rays along the axis on a square
 /// grid over the bounding box, one ball per ray that crosses the surface (centre on the
 /// bounding box's mid-plane, radius half the material length), two triangles per grid cell
-/// whose four rays all cross (cells touching others at a corner only are dropped). No touching
-/// samples are kept (the cage stage does not need them for a sheet).
+/// whose four rays all cross; rays with little material, cells touching others at a corner
+/// only and small islands are dropped (see [`SlabOptions`]). No touching samples are kept (the
+/// cage stage does not need them for a sheet).
 pub fn mid_surface(surface: &TriMesh, options: &SlabOptions) -> Option<MedialMesh> {
     let (lo, hi) = surface.bbox()?;
     let extent = hi - lo;
-    let edges: f64 = surface.triangles.iter().map(|t| {
-        let [a, b, c] = t.map(|v| surface.positions[v as usize]);
-        a.distance(b) + b.distance(c) + c.distance(a)
-    }).sum();
-    let h = options.spacing * edges / (3 * surface.triangles.len()).max(1) as f64;
+    let h = options.spacing * surface.mean_edge_length();
     if !(h > 0.0 && h.is_finite()) {
         return None;
     }
