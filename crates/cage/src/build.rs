@@ -7,7 +7,7 @@
 //!
 //! A 2.5D proposal (a thin slab, [`crate::slab`]) takes neither: its cage is the sheet path's
 //! mesh of the slab's mid-surface. On the top3d cantilever that is one sheet with every member
-//! (reconstruction 100.6 % of the proposal's volume, no self-intersection), where both medial
+//! (reconstruction 99.1 % of the proposal's volume, no self-intersection), where both medial
 //! paths lose members at the nodes: the medial surface there switches between strips across the
 //! slab, the mid-plane and flange pairs.
 //!

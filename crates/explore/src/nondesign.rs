@@ -126,7 +126,11 @@ impl NonDesignSpec {
                 return Err(format!("non_design.auto: {key} must be positive"));
             }
         }
-        if let Some(n) = a.normals.iter().find(|n| !(DVec3::from_array(**n).is_finite() && DVec3::from_array(**n).length() > 0.0)) {
+        let usable = |n: &[f64; 3]| {
+            let v = DVec3::from_array(*n);
+            v.is_finite() && v.length() > 0.0
+        };
+        if let Some(n) = a.normals.iter().find(|n| !usable(n)) {
             return Err(format!("non_design.auto: normal {n:?} must be finite and non-zero"));
         }
         for body in &mut self.bodies {
