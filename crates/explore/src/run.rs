@@ -20,7 +20,7 @@ use medialcad_mesh::progress::Progress;
 use medialcad_fem::meshing::default_target_size;
 use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 use medialcad_mesh::TriMesh;
-use medialcad_solid::Edits;
+use medialcad_solid::{Bounds, Edits};
 use serde::Serialize;
 
 use crate::containment::{containment, Containment, SpaceShape};
@@ -116,11 +116,10 @@ pub(crate) fn rows(model: &str, cases: &[CaseResult], space_volume: f64, contain
         .collect()
 }
 
-/// Runs the study and writes `reports_dir/NAME/`; returns the report.
-pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progress) -> Result<StudyReport, ExploreError> {
-    let start = Instant::now();
-    let dir = reports_dir.join(&study.name);
-    let (space, space_volume, space_surface) = design_space(study)?;
+/// The reconstruction settings of a study: its `[reconstruction]` table (cage, faces, edits
+/// file, solid options with their per-group overrides), and, for a box design space, the box as
+/// the solid's bounds unless the study gives its own (containment by construction).
+pub fn reconstruct_options(study: &LoadedStudy) -> Result<ReconstructOptions, ExploreError> {
     let spec = &study.study.reconstruction;
     let mut options = ReconstructOptions { user_cage: spec.cage.clone(), solid: spec.solid.clone(), ..Default::default() };
     if let Some(n) = spec.faces {
@@ -129,6 +128,19 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     if let Some(path) = &spec.edits {
         options.edits = Edits::read(path)?;
     }
+    if let DesignSpace::Box { min, max } = study.study.design_space {
+        options.solid.bounds = options.solid.bounds.or(Some(Bounds { min, max }));
+    }
+    Ok(options)
+}
+
+/// Runs the study and writes `reports_dir/NAME/`; returns the report.
+pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progress) -> Result<StudyReport, ExploreError> {
+    let start = Instant::now();
+    let dir = reports_dir.join(&study.name);
+    let (space, space_volume, space_surface) = design_space(study)?;
+    let spec = &study.study.reconstruction;
+    let options = reconstruct_options(study)?;
     let remesh = RemeshOptions { target_edge_length: spec.edge_length, ..Default::default() };
     let surface = prepare_surface(&read_proposal(study)?, &RepairOptions::default(), &remesh, progress)?;
     let result = reconstruct(&surface, &options, progress)?;

@@ -21,7 +21,8 @@ use crate::{Solid, SolidError, SolidOptions};
 /// face are kept with outward winding, and every boundary is closed by a rim. Faces that cannot
 /// be dilated (degenerate, duplicated or folded onto a neighbour, see [`crate::CageRepair`]) are removed
 /// first and listed in [`Solid::repairs`]; a result that is still not a closed, consistently
-/// oriented manifold is an error naming the cage edge. Local folds of the cage (see
+/// oriented manifold is an error naming the cage edge. With `options.bounds` the control
+/// vertices are clamped into that box (containment by construction, see [`crate::Bounds`]). Local folds of the cage (see
 /// [`crate::Fold`]) are listed in [`Solid::folds`].
 pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidError> {
     validate(cage)?;
@@ -83,6 +84,9 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         max_factor: options.max_offset_factor,
     };
     add_rims(&cx, &mut out)?;
+    if let Some(bounds) = &options.bounds {
+        bounds.clamp(&mut out.positions);
+    }
     check_closed(&out, &cage.mesh, &kept)?;
     let folds = cage_folds(
         mesh,

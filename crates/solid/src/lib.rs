@@ -1,6 +1,7 @@
 //! Dilation of a cage by its radii, rims and parametric edits into a closed solid (paper sections
 //! 3.4 and 4), with its Catmull-Clark limit surface.
 
+mod bounds;
 mod builder;
 mod dilate;
 pub mod edits;
@@ -15,6 +16,7 @@ mod rim;
 mod solid;
 mod wedge;
 
+pub use bounds::Bounds;
 pub use dilate::build_solid;
 pub use edits::{apply_edits, EditError, Edits};
 pub use error::SolidError;

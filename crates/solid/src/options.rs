@@ -3,6 +3,8 @@
 use std::collections::BTreeMap;
 
 use medialcad_cage::types::RimHint;
+
+use crate::Bounds;
 use serde::{Deserialize, Serialize};
 
 /// Cross-section of the rim that closes a cage boundary (paper section 3.4.2, Fig. 9).
@@ -48,6 +50,9 @@ pub struct SolidOptions {
     pub subdivision_levels: u32,
     /// Overrides per cage group name.
     pub groups: BTreeMap<String, GroupOptions>,
+    /// A design box the control mesh is clamped into, so that the limit surface and the STEP stay
+    /// inside it (see [`crate::Bounds`]; a study sets its design box here).
+    pub bounds: Option<Bounds>,
 }
 
 impl Default for SolidOptions {
@@ -60,6 +65,7 @@ impl Default for SolidOptions {
             max_offset_factor: 4.0,
             subdivision_levels: 3,
             groups: BTreeMap::new(),
+            bounds: None,
         }
     }
 }
@@ -118,6 +124,12 @@ impl SolidOptions {
             return Err(crate::SolidError::InvalidOption(format!(
                 "max_offset_factor must be at least 1, got {}",
                 self.max_offset_factor
+            )));
+        }
+        if let Some(b) = self.bounds.filter(|b| !b.is_valid()) {
+            return Err(crate::SolidError::InvalidOption(format!(
+                "bounds must be finite with min < max on every axis, got {:?} and {:?}",
+                b.min, b.max
             )));
         }
         let scales = std::iter::once(("rim_scale", self.rim_scale))

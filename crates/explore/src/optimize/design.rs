@@ -237,7 +237,7 @@ impl Designer<'_> {
 }
 
 /// The edits file that reproduces a design with `medialcad reconstruct --edits`: the study's
-/// solid options as per-group edits, then the study's edits file, then the parameter edits, as
+/// solid options as per-group edits (and its design box as `bounds`), then the study's edits file, then the parameter edits, as
 /// TOML (checked by parsing it back).
 pub fn edits_toml(header: &str, cage: &Cage, solid: &SolidOptions, study_edits: Option<&Path>, parameter_edits: &[Edit]) -> Result<String, ExploreError> {
     let err = |m: String| ExploreError::Input(format!("edits of the design: {m}"));
@@ -258,6 +258,10 @@ pub fn edits_toml(header: &str, cage: &Cage, solid: &SolidOptions, study_edits: 
     let mut root = toml::Table::new();
     if solid.subdivision_levels != default.subdivision_levels {
         root.insert("subdivision_levels".into(), i64::from(solid.subdivision_levels).into());
+    }
+    if let Some(b) = &solid.bounds {
+        let corner = |c: &[f64; 3]| toml::Value::Array(c.iter().map(|&x| x.into()).collect());
+        root.insert("bounds".into(), table(&[("min", corner(&b.min)), ("max", corner(&b.max))]));
     }
     if let Some(path) = study_edits {
         let text = std::fs::read_to_string(path).map_err(|e| err(format!("cannot read {}: {e}", path.display())))?;

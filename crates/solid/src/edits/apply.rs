@@ -25,6 +25,9 @@ pub fn apply_edits(
     if let Some(levels) = edits.subdivision_levels {
         options.subdivision_levels = levels;
     }
+    if let Some(bounds) = edits.bounds {
+        options.bounds = Some(bounds);
+    }
     for (index, edit) in edits.edits.iter().enumerate() {
         let op = op_name(edit);
         let invalid = |message: String| EditError::Invalid { index, op, message };

@@ -1,7 +1,7 @@
 //! Parametric edits of a cage and its solid options from a TOML file (paper section 4): radii
 //! (set, scale or an expression over coordinates) for one vertex, a group or all; flattening a
 //! group onto a plane; a constant wall thickness; removing and inserting faces; rim shape, rim
-//! scale and dilation per group; the subdivision level. Edits apply in file order and each
+//! scale and dilation per group; the subdivision level; the design box the solid is clamped into. Edits apply in file order and each
 //! changes only what it names. `crates/solid/edits.example.toml` shows every edit.
 
 mod apply;
@@ -22,6 +22,8 @@ use crate::RimShape;
 pub struct Edits {
     /// Overrides `SolidOptions::subdivision_levels`.
     pub subdivision_levels: Option<u32>,
+    /// Overrides `SolidOptions::bounds` (`bounds = { min = [..], max = [..] }`: the design box).
+    pub bounds: Option<crate::Bounds>,
     /// The `[[edit]]` tables in file order.
     #[serde(default, rename = "edit")]
     pub edits: Vec<Edit>,
