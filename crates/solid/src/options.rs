@@ -107,6 +107,13 @@ impl SolidOptions {
         }
     }
 
+    /// The rim reach and dilation factor of group `name` as [`crate::build_solid`] applies them:
+    /// the group's own, else the cage's rim `hint` for it, else the global ones.
+    pub fn group_rim_and_dilation(&self, name: &str, hint: Option<&RimHint>) -> (f64, f64) {
+        let local = self.local(Some(name), hint);
+        (local.rim_scale, local.dilation)
+    }
+
     /// Reject values that cannot give a solid.
     pub(crate) fn validate(&self, group_names: &[String]) -> Result<(), crate::SolidError> {
         let bad = |what: &str, x: f64| {

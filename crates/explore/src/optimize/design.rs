@@ -92,19 +92,15 @@ impl Target {
     }
 
     /// The value the groups have before any parameter edit (the first selected group's setting
-    /// after the study's own edits; radius scales start at 1).
+    /// after the study's own edits, or the cage's rim hint for it; radius scales start at 1).
     pub fn current(&self, cage: &Cage, solid: &SolidOptions, edits: &Edits) -> Result<f64, ExploreError> {
         if self.kind == ParameterKind::RadiusScale {
             return Ok(1.0);
         }
-        let (_, options) = medialcad_solid::apply_edits(cage, solid, edits)?;
+        let (edited, options) = medialcad_solid::apply_edits(cage, solid, edits)?;
         let group = self.select(&cage.mesh.group_names)?.remove(0);
-        let local = options.groups.get(&group);
-        Ok(match self.kind {
-            ParameterKind::RadiusScale => 1.0,
-            ParameterKind::RimScale => local.and_then(|g| g.rim_scale).unwrap_or(options.rim_scale),
-            ParameterKind::Dilation => local.and_then(|g| g.dilation).unwrap_or(options.dilation),
-        })
+        let (rim, dilation) = options.group_rim_and_dilation(&group, edited.rim_hints.get(&group));
+        Ok(if self.kind == ParameterKind::RimScale { rim } else { dilation })
     }
 }
 
