@@ -1,7 +1,9 @@
 //! The density filter of top3d (Liu & Tovar 2014; Andreassen et al. 2011, 88-line code) as a
 //! translation-invariant stencil: H_ef = max(0, rmin - dist(e, f)) over the elements f within
 //! ceil(rmin) - 1 cells of e per axis, Hs_e = sum_f H_ef. H is symmetric, so the chain rule
-//! of xPhys = H x / Hs is dc/dx = H (dc/dxPhys / Hs).
+//! of xPhys = H x / Hs is dc/dx = H (dc/dxPhys / Hs). Elements outside the design space (e.g.
+//! the layers a multigrid grid is padded with) are no neighbours: Hs sums over the domain only,
+//! as top3d's grid boundary does, so padding a grid does not change the filtered field.
 
 use rayon::prelude::*;
 
@@ -19,8 +21,15 @@ pub struct DensityFilter {
 }
 
 impl DensityFilter {
-    /// The filter of radius `rmin` (in element edges) on `grid`.
+    /// The filter of radius `rmin` (in element edges) on the whole of `grid`.
     pub fn new(grid: Grid, rmin: f64) -> DensityFilter {
+        DensityFilter::within(grid, rmin, None)
+    }
+
+    /// The filter of radius `rmin` on the elements with `domain[e]` (all for `None`): the
+    /// others are no neighbours (Hs sums over the domain; they must carry x = 0, and their own
+    /// rows are unused).
+    pub fn within(grid: Grid, rmin: f64, domain: Option<&[bool]>) -> DensityFilter {
         let reach = (rmin.ceil() as i64 - 1).max(0);
         let mut stencil = Vec::new();
         for dz in -reach..=reach {
@@ -34,7 +43,10 @@ impl DensityFilter {
             }
         }
         let mut filter = DensityFilter { grid, stencil, hs: Vec::new() };
-        filter.hs = filter.apply_h(&vec![1.0; grid.n_elements()]);
+        let inside: Vec<f64> =
+            (0..grid.n_elements()).map(|e| if domain.is_none_or(|d| d[e]) { 1.0 } else { 0.0 }).collect();
+        // An element without domain neighbours keeps Hs = 1 (0 / 1 = 0, never 0 / 0).
+        filter.hs = filter.apply_h(&inside).into_iter().map(|s| if s > 0.0 { s } else { 1.0 }).collect();
         filter
     }
 

@@ -253,13 +253,14 @@ pub fn optimize(
         return Err(TopoptError::Study("element roles or fixed dofs do not match the grid".into()));
     }
     let design: Vec<bool> = problem.roles.iter().map(|r| *r == ElementRole::Design).collect();
-    let in_domain = problem.roles.iter().filter(|r| **r != ElementRole::Outside).count();
+    let domain: Vec<bool> = problem.roles.iter().map(|r| *r != ElementRole::Outside).collect();
+    let in_domain = domain.iter().filter(|d| **d).count();
     let simp = Simp {
         problem,
         options,
         ke: Hex8Stiffness::unit_cube(options.poisson_ratio)?,
         solver: LinearSolver::new(grid, &problem.fixed, options.solver, &options.multigrid)?,
-        filter: DensityFilter::new(grid, options.rmin),
+        filter: DensityFilter::within(grid, options.rmin, Some(&domain)),
         design,
         in_domain,
     };

@@ -47,3 +47,24 @@ fn filter_has_top3d_entries_and_weights() {
     let rhs: f64 = a.iter().zip(f.backward(&b, None)).map(|(x, y)| x * y).sum();
     assert!((lhs - rhs).abs() < 1e-9 * lhs.abs());
 }
+
+/// Padding the grid with elements outside the domain (x = 0, as the multigrid grids are padded)
+/// leaves the filtered densities of the domain elements as on the exact grid.
+#[test]
+fn filter_within_domain_ignores_padding() {
+    let exact = Grid { nelx: 7, nely: 3, nelz: 5, h: 1.0, origin: DVec3::ZERO };
+    let padded = Grid { nelx: 8, nely: 4, nelz: 8, ..exact };
+    let x: Vec<f64> = (0..exact.n_elements()).map(|e| 0.1 + ((e * 37) % 11) as f64 / 12.0).collect();
+    let inside = |c: [usize; 3]| c[0] < 7 && c[1] < 3 && c[2] < 5;
+    let domain: Vec<bool> = (0..padded.n_elements()).map(|e| inside(padded.element_coords(e))).collect();
+    let x_padded: Vec<f64> = (0..padded.n_elements())
+        .map(|e| if domain[e] { x[exact.element(padded.element_coords(e))] } else { 0.0 })
+        .collect();
+    let expected = DensityFilter::new(exact, 2.5).densities(&x);
+    let filtered = DensityFilter::within(padded, 2.5, Some(&domain)).densities(&x_padded);
+    for e in (0..padded.n_elements()).filter(|&e| domain[e]) {
+        let want = expected[exact.element(padded.element_coords(e))];
+        assert!((filtered[e] - want).abs() < 1e-14, "element {e}: {} vs {want}", filtered[e]);
+    }
+    assert!(filtered.iter().all(|v| v.is_finite()));
+}
