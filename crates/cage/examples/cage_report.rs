@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         inputs.push(root.join("tests/data/cantilever_top3d/cantilever_60x4x20.stl"));
         inputs.extend(["30", "40", "69", "252", "440", "631"].map(|d| root.join(format!("tests/data/simjeb/{d}.obj"))));
     }
-    let mut csv = String::from("case,remeshed_triangles,faces,face_fraction,quads,groups,junction_edges,cage_intersections,cage_to_proposal,proposal_to_cage,cage_s\n");
+    let mut csv = String::from("case,remeshed_triangles,faces,face_fraction,quads,groups,junction_edges,cage_intersections,components,cage_to_proposal,proposal_to_cage,cage_s,hausdorff_s\n");
     for path in &inputs {
         let name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let raw = read_tri_mesh(path)?;
@@ -34,23 +34,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             Ok(c) => c,
             Err(e) => {
                 println!("{name}: {e}");
-                csv.push_str(&format!("{name},{},,,,,,,,,\n", remeshed.triangles.len()));
+                csv.push_str(&format!("{name},{},,,,,,,,,,,\n", remeshed.triangles.len()));
                 continue;
             }
         };
         let seconds = start.elapsed().as_secs_f64();
         let stats = cage_stats(&cage);
         let diagonal = repaired.bbox().map_or(1.0, |(lo, hi)| lo.distance(hi));
+        let start = Instant::now();
         let d = cage_hausdorff(&cage, &repaired, &HausdorffOptions::default())?;
+        let hausdorff_seconds = start.elapsed().as_secs_f64();
         let tris = remeshed.triangles.len();
         let line = format!(
-            "{name},{tris},{},{:.4},{},{},{},{},{:.4},{:.4},{seconds:.2}",
+            "{name},{tris},{},{:.4},{},{},{},{},{},{:.4},{:.4},{seconds:.2},{hausdorff_seconds:.2}",
             stats.faces,
             stats.faces as f64 / tris as f64,
             stats.quads,
             stats.groups,
             stats.junction_edges,
             stats.face_intersections,
+            stats.components,
             d.cage_to_proposal.max / diagonal,
             d.proposal_to_cage.max / diagonal,
         );

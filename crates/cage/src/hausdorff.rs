@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 
 use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use std::num::NonZero;
 use medialcad_mesh::geometry::{point_distances, sample_surface, DistanceStats, TriangleBvh};
 use medialcad_mesh::TriMesh;
 use rayon::prelude::*;
@@ -52,35 +53,25 @@ pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOption
         return Err(CageError::InvalidOption("the proposal has no triangles".into()));
     }
     let balls = interpolated_balls(cage, options.ball_spacing);
-    let coords: Vec<[f64; 3]> = balls.iter().map(|b| b.0.to_array()).collect();
-    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
-    let r_max = balls.iter().map(|b| b.1).fold(0.0, f64::max);
+    let index = BallIndex::new(&balls);
     let directions = fibonacci_sphere(options.directions.max(1));
     let envelope: Vec<DVec3> = balls
         .par_iter()
         .enumerate()
         .flat_map_iter(|(i, &(c, r))| {
-            let (balls, tree, directions) = (&balls, &tree, &directions);
-            directions.iter().map(move |d| c + r * *d).filter(move |q| {
-                tree.within_unsorted::<SquaredEuclidean>(&q.to_array(), r_max * r_max)
-                    .iter()
-                    .all(|nn| nn.item as usize == i || q.distance(balls[nn.item as usize].0) >= balls[nn.item as usize].1 * (1.0 - 1e-9))
-            })
+            let caps = covering_caps(i, &balls, &index);
+            directions.iter().filter(move |d| !caps.iter().any(|&(u, t)| d.dot(u) > t)).map(move |d| c + r * *d)
         })
         .collect();
     let to_proposal = point_distances(&envelope, &TriangleBvh::new(proposal));
     let mut samples: Vec<DVec3> = sample_surface(proposal, options.proposal_samples, options.seed).iter().map(|s| s.point).collect();
     samples.extend_from_slice(&proposal.positions);
+    let gap = |p: DVec3, j: u32| p.distance(balls[j as usize].0) - balls[j as usize].1;
     let d: Vec<f64> = samples
         .par_iter()
         .map(|p| {
-            let nearest = tree.nearest_one::<SquaredEuclidean>(&p.to_array()).distance.sqrt();
-            let reach = nearest + r_max;
-            tree.within_unsorted::<SquaredEuclidean>(&p.to_array(), reach * reach)
-                .iter()
-                .map(|nn| p.distance(balls[nn.item as usize].0) - balls[nn.item as usize].1)
-                .fold(f64::INFINITY, f64::min)
-                .abs()
+            let first = index.nearest(*p, NEAREST).iter().map(|&j| gap(*p, j)).fold(f64::INFINITY, f64::min);
+            index.within_reach(*p, first).map(|j| gap(*p, j)).fold(first, f64::min).abs()
         })
         .collect();
     let to_envelope = DistanceStats { max: d.iter().copied().fold(0.0, f64::max), mean: d.iter().sum::<f64>() / d.len().max(1) as f64 };
@@ -90,6 +81,79 @@ pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOption
         max: to_proposal.max.max(to_envelope.max),
         mean: to_proposal.mean.max(to_envelope.mean),
     })
+}
+
+/// Balls whose signed distance starts the proposal points' search (the bound it gives prunes
+/// the rest).
+const NEAREST: usize = 8;
+/// Ratio of the largest to the smallest radius in one bin of [`BallIndex`].
+const BIN_RATIO: f64 = 1.5;
+
+/// The balls in k-d trees per radius bin, so a query for the balls reaching a point is bounded
+/// by the radii of each bin and not by the largest ball (a few big sheet balls made one
+/// all-ball search radius return thousands of small balls).
+struct BallIndex {
+    /// Per bin: tree over the centres, ball ids, largest radius.
+    bins: Vec<(ImmutableKdTree<f64, 3>, Vec<u32>, f64)>,
+}
+
+impl BallIndex {
+    fn new(balls: &[(DVec3, f64)]) -> Self {
+        let mut order: Vec<u32> = (0..balls.len() as u32).collect();
+        order.sort_by(|&a, &b| balls[a as usize].1.total_cmp(&balls[b as usize].1).then(a.cmp(&b)));
+        let mut bins = Vec::new();
+        let mut start = 0;
+        while start < order.len() {
+            let limit = balls[order[start] as usize].1.max(1e-12) * BIN_RATIO;
+            let end = start + order[start..].partition_point(|&j| balls[j as usize].1 <= limit);
+            let ids = order[start..end].to_vec();
+            let coords: Vec<[f64; 3]> = ids.iter().map(|&j| balls[j as usize].0.to_array()).collect();
+            let r_max = balls[order[end - 1] as usize].1;
+            bins.push((ImmutableKdTree::new_from_slice(&coords), ids, r_max));
+            start = end;
+        }
+        Self { bins }
+    }
+
+    /// A superset of the balls `j` with `|p - c_j| < slack + r_j`.
+    fn within_reach(&self, p: DVec3, slack: f64) -> impl Iterator<Item = u32> + '_ {
+        self.bins.iter().filter(move |bin| slack + bin.2 > 0.0).flat_map(move |(tree, ids, r_max)| {
+            let reach = slack + r_max;
+            tree.within_unsorted::<SquaredEuclidean>(&p.to_array(), reach * reach).into_iter().map(|nn| ids[nn.item as usize])
+        })
+    }
+
+    /// The `n` nearest centres of every bin.
+    fn nearest(&self, p: DVec3, n: usize) -> Vec<u32> {
+        let n = NonZero::new(n).unwrap_or(NonZero::<usize>::MIN);
+        self.bins.iter().flat_map(|(tree, ids, _)| tree.nearest_n::<SquaredEuclidean>(&p.to_array(), n).into_iter().map(|nn| ids[nn.item as usize])).collect()
+    }
+}
+
+/// The caps of ball `i`'s sphere inside the other balls, as (axis, cosine): the point `c_i +
+/// r_i d` lies inside ball `j` (by a relative margin of 1e-9) exactly when `d . u_j > t_j`,
+/// since |c_i + r_i d - c_j|^2 = r_i^2 + D^2 - 2 r_i D d.u_j for the centre distance D; largest
+/// caps first, so most directions stop at the first test.
+fn covering_caps(i: usize, balls: &[(DVec3, f64)], index: &BallIndex) -> Vec<(DVec3, f64)> {
+    let (c, r) = balls[i];
+    let mut caps: Vec<(DVec3, f64)> = index
+        .within_reach(c, r)
+        .filter(|&j| j as usize != i)
+        .filter_map(|j| {
+            let (cj, rj) = balls[j as usize];
+            let rho = rj * (1.0 - 1e-9);
+            let w = cj - c;
+            let dist = w.length();
+            if dist < 1e-12 * r.max(rj) {
+                // Concentric: covers the whole sphere or none of it.
+                return (rho > r).then_some((DVec3::ZERO, -1.0));
+            }
+            let t = (r * r + dist * dist - rho * rho) / (2.0 * r * dist);
+            (t < 1.0).then_some((w / dist, t))
+        })
+        .collect();
+    caps.sort_unstable_by(|a, b| a.1.total_cmp(&b.1));
+    caps
 }
 
 /// Balls on a barycentric grid over the fan triangles of every cage face, with spacing at most

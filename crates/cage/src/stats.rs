@@ -3,7 +3,9 @@
 
 use crate::intersect::face_intersections;
 use crate::topology::polygon_edge_faces;
-use medialcad_mesh::union_find::edge_components;
+use std::collections::BTreeMap;
+
+use medialcad_mesh::union_find::{edge_components, UnionFind};
 use crate::Cage;
 
 /// Counts describing a cage.
@@ -26,6 +28,9 @@ pub struct CageStats {
     /// Pairs of faces that cross or overlap other than along shared edges (see
     /// [`crate::intersect::face_intersections`]); 0 for a valid cage.
     pub face_intersections: usize,
+    /// Connected pieces of the cage, faces joined across shared edges (1 when every tube strip
+    /// and sheet meet along an edge, so the dilated solid is one body).
+    pub components: usize,
 }
 
 /// The figures of `cage`.
@@ -47,6 +52,19 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         unused_vertices: used.iter().filter(|u| !**u).count(),
         groups: mesh.group_names.len(),
         face_intersections: face_intersections(mesh).len(),
+        components: face_components(&edges, mesh.faces.len()),
     }
+}
+
+/// Connected components of `n_faces` faces joined across the edges of `edges` (from
+/// [`polygon_edge_faces`]).
+pub fn face_components(edges: &BTreeMap<[u32; 2], Vec<u32>>, n_faces: usize) -> usize {
+    let mut sets = UnionFind::new(n_faces);
+    for around in edges.values() {
+        for w in around.windows(2) {
+            sets.union(w[0], w[1]);
+        }
+    }
+    (0..n_faces as u32).filter(|&f| sets.find(f) == f).count()
 }
 

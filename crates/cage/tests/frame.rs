@@ -4,30 +4,10 @@
 
 mod common;
 
-use medialcad_cage::topology::polygon_edge_faces;
 use medialcad_cage::slab::SlabOptions;
 use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, CageOptions, HausdorffOptions};
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::progress::NoProgress;
-
-/// Number of connected components of the faces (joined across shared edges).
-fn face_components(faces: &[Vec<u32>]) -> usize {
-    let mut label: Vec<usize> = (0..faces.len()).collect();
-    fn root(label: &mut [usize], mut f: usize) -> usize {
-        while label[f] != f {
-            label[f] = label[label[f]];
-            f = label[f];
-        }
-        f
-    }
-    for around in polygon_edge_faces(faces).values() {
-        for w in around.windows(2) {
-            let (a, b) = (root(&mut label, w[0] as usize), root(&mut label, w[1] as usize));
-            label[a.max(b)] = a.min(b);
-        }
-    }
-    (0..faces.len()).filter(|&f| root(&mut label, f) == f).count()
-}
 
 #[test]
 fn frame_cage_is_joined_strips_inside_the_bars() {
@@ -37,7 +17,7 @@ fn frame_cage_is_joined_strips_inside_the_bars() {
     let stats = cage_stats(&cage);
     assert!(stats.non_quad_faces.is_empty(), "non-quads {:?}", stats.non_quad_faces);
     assert!(cage.mesh.group_names.iter().all(|g| g.starts_with("tube")), "{:?}", cage.mesh.group_names);
-    assert_eq!(face_components(&cage.mesh.faces), 1, "strips joined at the nodes");
+    assert_eq!(stats.components, 1, "strips joined at the nodes");
     let inside = TriangleBvh::new(&surface);
     for p in &cage.mesh.positions {
         assert!(inside.contains(*p), "cage vertex {p} outside the truss");
@@ -52,9 +32,10 @@ fn frame_cage_is_joined_strips_inside_the_bars() {
 fn frame_is_a_slab_whose_cage_is_the_mid_plane_with_half_the_bar_depth() {
     let (surface, medial) = common::medial_of("frame");
     let cage = build_cage(&medial, &surface, &CageOptions::default(), &NoProgress).expect("cage");
-    assert!(cage_stats(&cage).non_quad_faces.is_empty());
+    let stats = cage_stats(&cage);
+    assert!(stats.non_quad_faces.is_empty());
     assert_eq!(cage.mesh.group_names, ["sheet0"], "one mid-plane sheet");
-    assert_eq!(face_components(&cage.mesh.faces), 1, "every bar in one sheet");
+    assert_eq!(stats.components, 1, "every bar in one sheet");
     assert!(cage.rim_hints.contains_key("sheet0"), "flat rims at the outline");
     let (lo, hi) = surface.bbox().expect("bbox");
     let thin = (0..3).min_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b]))).unwrap();
