@@ -76,4 +76,13 @@ impl Grid {
         let [ix, iy, iz] = self.element_coords(e);
         self.origin + self.h * (DVec3::new(ix as f64, iy as f64, iz as f64) + 0.5)
     }
+
+    /// Whether each node is a corner of some element with `elements[e]`.
+    pub fn nodes_of(&self, elements: &[bool]) -> Vec<bool> {
+        let mut nodes = vec![false; self.n_nodes()];
+        for e in (0..self.n_elements()).filter(|&e| elements[e]) {
+            self.element_nodes(e).iter().for_each(|&n| nodes[n] = true);
+        }
+        nodes
+    }
 }

@@ -123,13 +123,23 @@ fn prolongation(fine: &Grid, fine_rows: &[u32], coarse: &Grid, coarse_rows: &[u3
 }
 
 impl GridHierarchy {
-    /// Halves the grid while every element count is even and the level is larger than
-    /// `coarse_max_unknowns`; a coarse dof is fixed where the coincident fine dof is.
+    /// [`GridHierarchy::within`] with every node in the domain.
     pub fn new(grid: &Grid, fixed: &[bool], options: &MultigridOptions) -> GridHierarchy {
+        GridHierarchy::within(grid, fixed, None, options)
+    }
+
+    /// Halves the grid while every element count is even and the level is larger than
+    /// `coarse_max_unknowns`. The finest level's unknowns are the dofs that are not `fixed` and
+    /// whose node has `nodes[n]` (all for `None`); a coarse dof is fixed where the coincident
+    /// fine dof is fixed, and left out when no fine unknown of its component lies in its
+    /// trilinear support (the nodes within one fine cell per axis).
+    pub fn within(grid: &Grid, fixed: &[bool], nodes: Option<&[bool]>, options: &MultigridOptions) -> GridHierarchy {
         let (mut prolongations, mut restrictions) = (Vec::new(), Vec::new());
+        let held = |d: usize| fixed[d] || nodes.is_some_and(|n| !n[d / 3]);
         let (mut fine, mut fine_fixed) = (*grid, fixed.to_vec());
+        let mut fine_held: Vec<bool> = (0..fixed.len()).map(held).collect();
         loop {
-            let free = fine_fixed.iter().filter(|&&f| !f).count();
+            let free = fine_held.iter().filter(|&&f| !f).count();
             let even = fine.element_dims().iter().all(|&n| n >= 2 && n % 2 == 0);
             if !even || free <= options.coarse_max_unknowns || prolongations.len() + 1 >= options.max_levels {
                 break;
@@ -141,10 +151,22 @@ impl GridHierarchy {
                     fine_fixed[3 * fine.node(c.map(|v| 2 * v)) + d % 3]
                 })
                 .collect();
-            let p = prolongation(&fine, &dof_rows(&fine_fixed), &coarse, &dof_rows(&coarse_fixed));
+            let fine_dims = fine.node_dims();
+            let coarse_held: Vec<bool> = (0..3 * coarse.n_nodes())
+                .into_par_iter()
+                .map(|d| {
+                    let centre = coarse.node_coords(d / 3).map(|v| 2 * v);
+                    let span = |k: usize| centre[k].saturating_sub(1)..=(centre[k] + 1).min(fine_dims[k] - 1);
+                    let supported = span(2).any(|k| {
+                        span(0).any(|i| span(1).any(|j| !fine_held[3 * fine.node([i, j, k]) + d % 3]))
+                    });
+                    coarse_fixed[d] || !supported
+                })
+                .collect();
+            let p = prolongation(&fine, &dof_rows(&fine_held), &coarse, &dof_rows(&coarse_held));
             restrictions.push(p.transpose());
             prolongations.push(p);
-            (fine, fine_fixed) = (coarse, coarse_fixed);
+            (fine, fine_fixed, fine_held) = (coarse, coarse_fixed, coarse_held);
         }
         GridHierarchy { prolongations, restrictions }
     }

@@ -123,12 +123,7 @@ pub fn build_problem(study: &TopoptStudy) -> Result<SimpProblem, TopoptError> {
         })
         .collect();
     require_design(&roles, study.optimization.volfrac)?;
-    let mut in_domain = vec![false; grid.n_nodes()];
-    for (e, role) in roles.iter().enumerate() {
-        if *role != ElementRole::Outside {
-            grid.element_nodes(e).iter().for_each(|&n| in_domain[n] = true);
-        }
-    }
+    let in_domain = grid.nodes_of(&roles.iter().map(|r| *r != ElementRole::Outside).collect::<Vec<bool>>());
     let select = |name: &str, user: &str| -> Result<Vec<usize>, TopoptError> {
         let selector = &study.selectors[name];
         let nodes: Vec<usize> =

@@ -255,11 +255,12 @@ pub fn optimize(
     let design: Vec<bool> = problem.roles.iter().map(|r| *r == ElementRole::Design).collect();
     let domain: Vec<bool> = problem.roles.iter().map(|r| *r != ElementRole::Outside).collect();
     let in_domain = domain.iter().filter(|d| **d).count();
+    let domain_nodes = grid.nodes_of(&domain);
     let simp = Simp {
         problem,
         options,
         ke: Hex8Stiffness::unit_cube(options.poisson_ratio)?,
-        solver: LinearSolver::new(grid, &problem.fixed, options.solver, &options.multigrid)?,
+        solver: LinearSolver::within(grid, &problem.fixed, Some(&domain_nodes), options.solver, &options.multigrid)?,
         filter: DensityFilter::within(grid, options.rmin, Some(&domain)),
         design,
         in_domain,

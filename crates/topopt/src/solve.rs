@@ -86,12 +86,30 @@ impl LinearSolver {
         kind: SolverKind,
         options: &MultigridOptions,
     ) -> Result<LinearSolver, TopoptError> {
-        let system = ReducedStiffness::new(grid, fixed)?;
+        LinearSolver::within(grid, fixed, None, kind, options)
+    }
+
+    /// [`LinearSolver::new`] that also holds at zero the dofs of the nodes without `nodes[n]`
+    /// (e.g. those of no design-space element: only the Emin stiffness of outside elements
+    /// holds them, so they are left out of the system).
+    pub fn within(
+        grid: Grid,
+        fixed: &[bool],
+        nodes: Option<&[bool]>,
+        kind: SolverKind,
+        options: &MultigridOptions,
+    ) -> Result<LinearSolver, TopoptError> {
+        if nodes.is_some_and(|n| n.len() != grid.n_nodes()) || fixed.len() != 3 * grid.n_nodes() {
+            return Err(TopoptError::Study("node flags or fixed dofs do not match the grid".into()));
+        }
+        let held: Vec<bool> = (0..fixed.len()).map(|d| fixed[d] || nodes.is_some_and(|n| !n[d / 3])).collect();
+        let system = ReducedStiffness::new(grid, &held)?;
+        let hierarchy = || GridHierarchy::within(&grid, fixed, nodes, options);
         let hierarchy = match kind {
             SolverKind::Cholesky => None,
-            SolverKind::Mgcg => Some(GridHierarchy::new(&grid, fixed, options)),
+            SolverKind::Mgcg => Some(hierarchy()),
             SolverKind::Auto if system.n_free() <= AUTO_DIRECT_MAX_UNKNOWNS => None,
-            SolverKind::Auto => Some(GridHierarchy::new(&grid, fixed, options)).filter(|h| h.levels() > 1),
+            SolverKind::Auto => Some(hierarchy()).filter(|h| h.levels() > 1),
         };
         let method = match hierarchy {
             Some(hierarchy) => Method::Multigrid(hierarchy),

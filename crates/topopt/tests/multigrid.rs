@@ -84,7 +84,8 @@ force = [0.0, 0.0, -7.0]
 /// The multigrid grid is padded to 24 x 8 x 16 with elements outside the design space; with
 /// three multigrid levels and the loop's inexact CG solves, 30 OC iterations follow the
 /// Cholesky run on the exact 20 x 6 x 10 grid: every compliance within 0.5 % (the padding is
-/// no neighbour of the density filter, and CG is tight enough not to steer the design).
+/// no neighbour of the density filter, its nodes are left out of the system, and CG is tight
+/// enough not to steer the design).
 #[test]
 fn mgcg_loop_on_padded_grid_follows_cholesky_loop() {
     let (direct_study, mg_study) = (small_cantilever("cholesky"), small_cantilever("mgcg"));
