@@ -21,6 +21,16 @@ impl Bounds {
         (0..3).all(|i| self.min[i].is_finite() && self.max[i].is_finite() && self.min[i] < self.max[i])
     }
 
+    /// How far `p` (inside the box) is from the box boundary along the unit direction `o`
+    /// (infinite when `o` is zero).
+    pub fn exit_distance(&self, p: DVec3, o: DVec3) -> f64 {
+        (0..3)
+            .filter(|&i| o[i] != 0.0)
+            .map(|i| (if o[i] > 0.0 { self.max[i] - p[i] } else { self.min[i] - p[i] }) / o[i])
+            .fold(f64::INFINITY, f64::min)
+            .max(0.0)
+    }
+
     /// Moves every point outside the box onto its nearest box face, edge or corner.
     pub fn clamp(&self, points: &mut [DVec3]) {
         let (lo, hi) = (DVec3::from_array(self.min), DVec3::from_array(self.max));

@@ -82,6 +82,7 @@ pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidEr
         radius: &radius,
         segments: options.rim_segments,
         max_factor: options.max_offset_factor,
+        bounds: options.bounds.as_ref(),
     };
     add_rims(&cx, &mut out)?;
     if let Some(bounds) = &options.bounds {

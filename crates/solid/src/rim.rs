@@ -2,7 +2,10 @@
 //! from its top to its bottom offset vertices, semicircular or rectangular, reaching `rim_scale`
 //! radii beyond the boundary. Profiles are shared by the boundary edges meeting at a vertex;
 //! where boundary edges meet at a junction (three sheets ending on one vertex) the open profile
-//! ends form a loop that is closed by a fan of quads.
+//! ends form a loop that is closed by a fan of quads. With a design box (`SolidOptions::bounds`),
+//! the rims of outline sheets that end less than [`SNAP_GAP`] radii short of a box face reach
+//! out to it, so the part fills the box face where the proposal touches it (the control mesh
+//! is clamped into the box afterwards).
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -11,6 +14,7 @@ use medialcad_mesh::subdivide::Adjacency;
 use medialcad_mesh::PolyMesh;
 
 use crate::builder::Builder;
+use crate::Bounds;
 use crate::options::{Local, RimShape};
 use crate::wedge::{Wedges, BOTTOM, TOP};
 use crate::SolidError;
@@ -47,7 +51,14 @@ pub(crate) struct RimContext<'a> {
     pub segments: u32,
     /// Reach factors at boundary corners are clamped to this (see `SolidOptions`).
     pub max_factor: f64,
+    /// The design box (see [`SNAP_GAP`]).
+    pub bounds: Option<&'a Bounds>,
 }
+
+/// An outline rim whose reach ends less than this many radii short of a design-box face is
+/// extended to the face: the slab grid stops up to one spacing (a fraction of the thickness)
+/// inside the outline, and the proposal touches the box faces along its chords.
+pub(crate) const SNAP_GAP: f64 = 0.5;
 
 /// Add the rim quads and junction caps to `out`, whose first vertices are the wedge vertices.
 pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidError> {
@@ -226,12 +237,22 @@ fn profile_vertices(
     // that it stands `rim_scale` radii off both boundary edges (like the wedge offsets).
     let half_turn_cos = profile.outward.length() / profile.uses.len() as f64;
     let corner = (1.0 / half_turn_cos.max(1e-12)).min(cx.max_factor);
-    let reach = corner * cx.local[v].rim_scale * cx.radius[v];
+    let mut reach = corner * cx.local[v].rim_scale * cx.radius[v];
     let s = cx.segments as usize;
     // A sheet ending inside a junction wedge has its top and bottom in one wedge: its rim is a
     // loop from that vertex around the sheet's edge and back (a teardrop across the face normal).
     let fin = (profile.lo == profile.hi)
         .then(|| cx.radius[v] * cx.wedges.face_normal[profile.uses[0].face]);
+    // A rim snapped to a design-box face keeps its profile points as control points: the
+    // interpolating controls would overshoot the face and be clamped back, short of it.
+    let mut snapped = false;
+    if let Some(b) = cx.bounds.filter(|_| fin.is_none() && cx.local[v].outline) {
+        let face = b.exit_distance(centre, o);
+        if face <= reach + SNAP_GAP * cx.radius[v] {
+            reach = reach.max(face);
+            snapped = true;
+        }
+    }
     let targets: Vec<DVec3> = (1..s)
         .map(|j| {
             let (a, b) = shape_point(
@@ -245,7 +266,8 @@ fn profile_vertices(
         })
         .collect();
     let mut chain = vec![profile.lo];
-    for p in interpolating_controls(&targets, top, bottom) {
+    let controls = if snapped { targets } else { interpolating_controls(&targets, top, bottom) };
+    for p in controls {
         chain.push(out.vertex(p, profile.vertex));
     }
     chain.push(profile.hi);

@@ -171,3 +171,26 @@ fn group_dilation_and_rim_scale_change_only_their_group() {
             < 1e-9
     );
 }
+
+#[test]
+fn outline_rims_short_of_a_design_box_face_reach_out_to_it() {
+    // The plate cage stops 3 = r inside every outer edge of its 100 x 60 x 6 box. As an
+    // outline sheet (rectangular rims reaching 0.6 r, as the slab path hints), its rims end
+    // short of the box faces, within the snapping gap: with the box as bounds they reach the
+    // faces, and nothing passes beyond them.
+    let mut cage = plate_cage();
+    let hint = medialcad_cage::types::RimHint { rectangular: true, reach: 0.6 };
+    cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
+    let extent = |options: &SolidOptions| {
+        let limit = build_solid(&cage, options).expect("solid").limit_surface().triangulate();
+        limit.bbox().expect("bbox")
+    };
+    let (lo, hi) = extent(&SolidOptions::default());
+    eprintln!("plate outline without the box: {lo} .. {hi}");
+    assert!(lo.x > 0.4 && hi.x < 99.6 && lo.y > 0.4 && hi.y < 59.6, "{lo} {hi}");
+    let bounds = medialcad_solid::Bounds { min: [0.0; 3], max: [100.0, 60.0, 6.0] };
+    let (lo, hi) = extent(&SolidOptions { bounds: Some(bounds), ..SolidOptions::default() });
+    eprintln!("plate outline in its box: {lo} .. {hi}");
+    assert!(lo.cmpge(glam::DVec3::ZERO).all() && hi.cmple(glam::DVec3::new(100.0, 60.0, 6.0)).all());
+    assert!(lo.x < 0.01 && hi.x > 99.99 && lo.y < 0.01 && hi.y > 59.99, "{lo} {hi}");
+}
