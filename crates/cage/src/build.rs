@@ -11,6 +11,8 @@
 //! paths lose members at the nodes: the medial surface there switches between strips across the
 //! slab, the mid-plane and flange pairs.
 //!
+//! Both paths' pieces (sheets, tube networks) are then joined by bridge quads ([`crate::join`]).
+//!
 //! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
 //! the face budget, the one whose swept balls are closer to the surface (two-sided
 //! [`cage_hausdorff`]); the sheet path wins ties and is taken when there is no surface to measure
@@ -38,6 +40,7 @@ use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
 use crate::doublets::remove_doublets;
+use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
 use crate::sheets::segment_sheets;
@@ -99,6 +102,8 @@ pub struct CageOptions {
     pub tube_min_spur: f64,
     /// Half width of a tube strip in radii (the paper's strips are narrow).
     pub tube_half_width: f64,
+    /// Bridges between the cage's pieces (tube strips to sheets, see [`crate::join`]).
+    pub join: JoinOptions,
     /// Face budget of [`CageSize::Auto`] as a fraction of the surface's triangle count (issue 4:
     /// at most 2 %).
     pub auto_face_fraction: f64,
@@ -128,6 +133,7 @@ impl Default for CageOptions {
             tube_cover: 0.75,
             tube_min_spur: 2.0,
             tube_half_width: 0.25,
+            join: JoinOptions::default(),
             auto_face_fraction: 0.02,
             sheet_face_fraction: 0.015,
         }
@@ -174,7 +180,9 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     let mut cages = Vec::new();
     for (mut mesh, mut groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
         remove_doublets(&mut mesh, &mut groups);
-        cages.push(map_radii(mesh, groups, &pruned, &options.radius)?);
+        let mut cage = map_radii(mesh, groups, &pruned, &options.radius)?;
+        join_pieces(&mut cage, surface, &options.join);
+        cages.push(cage);
     }
     if cages.is_empty() {
         return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));

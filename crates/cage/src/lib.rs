@@ -26,6 +26,7 @@ pub mod qmat;
 mod qmat_cage;
 pub mod hausdorff;
 pub mod intersect;
+pub mod join;
 pub mod quads;
 pub mod radii;
 mod refine;

@@ -59,12 +59,17 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
 /// Connected components of `n_faces` faces joined across the edges of `edges` (from
 /// [`polygon_edge_faces`]).
 pub fn face_components(edges: &BTreeMap<[u32; 2], Vec<u32>>, n_faces: usize) -> usize {
+    face_roots(edges, n_faces).iter().enumerate().filter(|&(f, &root)| f as u32 == root).count()
+}
+
+/// For every face, the smallest face of its component (faces joined across the edges of
+/// `edges`).
+pub fn face_roots(edges: &BTreeMap<[u32; 2], Vec<u32>>, n_faces: usize) -> Vec<u32> {
     let mut sets = UnionFind::new(n_faces);
     for around in edges.values() {
         for w in around.windows(2) {
             sets.union(w[0], w[1]);
         }
     }
-    (0..n_faces as u32).filter(|&f| sets.find(f) == f).count()
+    (0..n_faces as u32).map(|f| sets.find(f)).collect()
 }
-
