@@ -33,7 +33,7 @@ use crate::{MeshError, TriMesh};
 /// Weld tolerance relative to the bounding box diagonal, used when none is given.
 pub const RELATIVE_WELD_TOLERANCE: f64 = 1e-6;
 /// Plane distance counted as zero in the triangle-triangle test, relative to the diagonal.
-const RELATIVE_INTERSECTION_EPS: f64 = 1e-10;
+pub(crate) const RELATIVE_INTERSECTION_EPS: f64 = 1e-10;
 
 /// Settings of [`check_and_repair`].
 #[derive(Debug, Clone, PartialEq)]

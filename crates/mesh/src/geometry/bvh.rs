@@ -105,6 +105,12 @@ impl TriangleBvh {
     /// Exact closest point on the mesh to `p` (branch and bound, nearer child first, Ericson's
     /// point-triangle test at the leaves); `None` only for a mesh without triangles.
     pub fn closest_point(&self, p: DVec3) -> Option<ClosestHit> {
+        self.closest_point_where(p, |_| true)
+    }
+
+    /// [`Self::closest_point`] among the triangles (input indices) that `accept` admits; `None`
+    /// when it admits none.
+    pub fn closest_point_where(&self, p: DVec3, accept: impl Fn(u32) -> bool) -> Option<ClosestHit> {
         let mut best: Option<ClosestHit> = None;
         let mut best_d2 = f64::INFINITY;
         let mut stack: Vec<(u32, f64)> = Vec::with_capacity(64);
@@ -118,6 +124,9 @@ impl TriangleBvh {
             let node = &self.nodes[i as usize];
             if node.count > 0 {
                 for k in node.first as usize..(node.first + node.count) as usize {
+                    if !accept(self.ids[k]) {
+                        continue;
+                    }
                     let [a, b, c] = self.tris[k];
                     let (q, bary) = closest_point_on_triangle(p, a, b, c);
                     let qd2 = q.distance_squared(p);

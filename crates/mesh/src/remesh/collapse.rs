@@ -10,7 +10,7 @@ use super::Limits;
 /// limit, never turn a face over; prefer keeping the vertex of higher valence.
 pub fn collapse_short_edges(mesh: &mut HalfedgeMesh, limits: &Limits) {
     for e in 0..mesh.n_edges() as u32 {
-        if mesh.edge_deleted[e as usize] {
+        if mesh.edge_deleted[e as usize] || mesh.touches_frozen(e) {
             continue;
         }
         let h01 = 2 * e;

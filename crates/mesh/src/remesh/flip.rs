@@ -28,7 +28,8 @@ pub fn flip_edges(mesh: &mut HalfedgeMesh) {
             + deviation(quad[1], -1)
             + deviation(quad[2], 1)
             + deviation(quad[3], 1);
-        if after < before && flip_keeps_shape(mesh, quad) {
+        let frozen = quad.iter().any(|&v| mesh.vertex_frozen[v as usize]);
+        if after < before && !frozen && flip_keeps_shape(mesh, quad) {
             mesh.flip(e);
         }
     }

@@ -27,6 +27,9 @@ pub struct HalfedgeMesh {
     pub vertex_feature: Vec<bool>,
     /// Feature corners, which never move nor vanish.
     pub vertex_locked: Vec<bool>,
+    /// Vertices held for one round by the crossing safeguard: they neither move nor vanish, and
+    /// no edge at them is split or flipped.
+    pub vertex_frozen: Vec<bool>,
     /// Unit normal of the input surface where the vertex lies, the absolute reference of the
     /// fold guard (zero until set).
     pub reference_normal: Vec<DVec3>,
@@ -58,6 +61,7 @@ impl HalfedgeMesh {
             vertex_deleted: vec![false; n],
             vertex_feature: vec![false; n],
             vertex_locked: vec![false; n],
+            vertex_frozen: vec![false; n],
             reference_normal: vec![DVec3::ZERO; n],
             to: Vec::new(),
             next: Vec::new(),
@@ -222,6 +226,21 @@ impl HalfedgeMesh {
         h == NONE || self.is_boundary_halfedge(h)
     }
 
+    /// Whether the vertex may move: neither a corner nor frozen.
+    pub fn is_movable(&self, v: u32) -> bool {
+        !self.vertex_locked[v as usize] && !self.vertex_frozen[v as usize]
+    }
+
+    /// Whether either end of edge `e` is frozen.
+    pub fn touches_frozen(&self, e: u32) -> bool {
+        self.vertex_frozen[self.tail(2 * e) as usize] || self.vertex_frozen[self.head(2 * e) as usize]
+    }
+
+    /// The corners of the face of halfedge `h`.
+    pub fn face_corners(&self, h: u32) -> [DVec3; 3] {
+        [self.tail(h), self.head(h), self.head(self.next(h))].map(|v| self.pos[v as usize])
+    }
+
     /// Whether the vertex is live and used by some face.
     pub fn is_live_vertex(&self, v: u32) -> bool {
         !self.vertex_deleted[v as usize] && self.out[v as usize] != NONE
@@ -291,6 +310,7 @@ impl HalfedgeMesh {
         self.vertex_deleted.push(false);
         self.vertex_feature.push(false);
         self.vertex_locked.push(false);
+        self.vertex_frozen.push(false);
         self.reference_normal.push(DVec3::ZERO);
         self.mark.push(0);
         (self.pos.len() - 1) as u32

@@ -1,9 +1,10 @@
 //! Isotropic remeshing (Botsch and Kobbelt 2004, "A remeshing approach to multiresolution
 //! modeling"; the loop of pmp-library and geometry-central): split long edges, collapse short
 //! ones, flip towards valence 6, relax tangentially and project back onto the input, preserving
-//! sharp feature lines and corners.
+//! sharp feature lines and corners, with a global check that no round makes triangles cross.
 
 mod collapse;
+mod crossing;
 mod features;
 mod flip;
 mod guard;
@@ -84,6 +85,10 @@ impl Limits {
 /// then projects them back onto the input. Edges with a dihedral angle above the feature angle
 /// and boundary edges are feature lines: split, collapsed only along themselves, relaxed only
 /// along themselves; corners (feature vertices with other than two feature edges) stay fixed.
+/// Vertices are projected onto the nearest input triangle facing their own side, so the two
+/// sides of a wall thinner than L do not swap, and a round that makes triangles cross is redone
+/// with the vertices around the crossing frozen: a closed manifold input without
+/// self-intersections gives one too, whatever L.
 /// Fails on empty, non-finite or non-manifold input and on a non-positive target length.
 pub fn isotropic_remesh(mesh: &TriMesh, options: &RemeshOptions) -> Result<Remeshed, MeshError> {
     isotropic_remesh_with_progress(mesh, options, &NoProgress)
@@ -125,11 +130,14 @@ pub fn isotropic_remesh_with_progress(
     );
     let limits = Limits::new(l);
     progress.begin("remesh", Some(options.iterations as u64));
+    let mut guard = crossing::CrossingGuard::new(&work, l);
     for _ in 0..options.iterations {
-        split::split_long_edges(&mut work, &limits, &projector);
-        collapse::collapse_short_edges(&mut work, &limits);
-        flip::flip_edges(&mut work);
-        relax::tangential_relaxation(&mut work, &projector);
+        guard.run_round(&mut work, |work| {
+            split::split_long_edges(work, &limits, &projector);
+            collapse::collapse_short_edges(work, &limits);
+            flip::flip_edges(work);
+            relax::tangential_relaxation(work, &projector);
+        });
         progress.advance(1);
     }
     progress.end();

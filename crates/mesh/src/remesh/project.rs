@@ -34,15 +34,21 @@ impl Projector {
     }
 
     /// Closest point to `p` on the feature lines if `on_feature` (and there are any), else on the
-    /// surface, with the input normal there; `p` and a zero normal if the target is empty.
-    pub fn project(&self, p: DVec3, on_feature: bool) -> (DVec3, DVec3) {
+    /// surface, with the input normal there; `p` and a zero normal if the target is empty. Only
+    /// input elements whose normal agrees with `reference` (positive dot product) are candidates,
+    /// so that a vertex of one side of a wall thinner than the edge length is not pulled onto the
+    /// other side (Botsch and Kobbelt 2004 project onto the nearest consistent sheet); when none
+    /// agrees, or `reference` is zero, the nearest of all.
+    pub fn project(&self, p: DVec3, on_feature: bool, reference: DVec3) -> (DVec3, DVec3) {
         let (target, normals) = if on_feature && !self.lines.is_empty() {
             (&self.lines, &self.line_normals)
         } else {
             (&self.surface, &self.surface_normals)
         };
-        target.closest_point(p).map_or((p, DVec3::ZERO), |h| {
-            (h.point, normals[h.triangle as usize])
-        })
+        let agrees = |t: u32| normals[t as usize].dot(reference) > 0.0;
+        target
+            .closest_point_where(p, agrees)
+            .or_else(|| target.closest_point(p))
+            .map_or((p, DVec3::ZERO), |h| (h.point, normals[h.triangle as usize]))
     }
 }

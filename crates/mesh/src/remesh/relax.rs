@@ -23,8 +23,8 @@ pub fn tangential_relaxation(mesh: &mut HalfedgeMesh, projector: &Projector) {
     let targets: Vec<(DVec3, DVec3)> = (0..mesh.n_vertices())
         .into_par_iter()
         .map(|v| {
-            if mesh.is_live_vertex(v as u32) && !mesh.vertex_locked[v] {
-                projector.project(mesh.pos[v], mesh.vertex_feature[v])
+            if mesh.is_live_vertex(v as u32) && mesh.is_movable(v as u32) {
+                projector.project(mesh.pos[v], mesh.vertex_feature[v], mesh.reference_normal[v])
             } else {
                 (mesh.pos[v], mesh.reference_normal[v])
             }
@@ -47,7 +47,7 @@ fn move_guarded(
         .into_par_iter()
         .map(|v| {
             let keep = (old[v as usize], old_normals[v as usize]);
-            if !mesh.is_live_vertex(v) || mesh.vertex_locked[v as usize] {
+            if !mesh.is_live_vertex(v) || !mesh.is_movable(v) {
                 return keep;
             }
             let (q, n) = target(mesh, v);

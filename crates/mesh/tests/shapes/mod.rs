@@ -71,3 +71,45 @@ pub fn box_surface_distance(p: DVec3, lo: DVec3, hi: DVec3) -> f64 {
         -q.max_element()
     }
 }
+
+/// The closed prism of the counter-clockwise polygon `profile` (in the x-z plane, star-shaped
+/// from `centre`) extruded along y over `[0, length]`; every side is a grid of quads split into
+/// triangles with edges of at most `step`, and each cap is a fan from `centre` to the
+/// subdivided profile. Outward oriented.
+pub fn extruded(profile: &[[f64; 2]], centre: [f64; 2], length: f64, step: f64) -> TriMesh {
+    let mut ring: Vec<[f64; 2]> = Vec::new();
+    for (k, &a) in profile.iter().enumerate() {
+        let b = profile[(k + 1) % profile.len()];
+        let d = ((b[0] - a[0]).hypot(b[1] - a[1]) / step).ceil().max(1.0) as usize;
+        for i in 0..d {
+            let t = i as f64 / d as f64;
+            ring.push([a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]);
+        }
+    }
+    let (m, layers) = (ring.len() as u32, (length / step).ceil().max(1.0) as u32);
+    let mut positions = Vec::new();
+    for j in 0..=layers {
+        let y = length * j as f64 / layers as f64;
+        positions.extend(ring.iter().map(|p| DVec3::new(p[0], y, p[1])));
+    }
+    let at = |j: u32, i: u32| j * m + i % m;
+    let mut triangles = Vec::new();
+    // A counter-clockwise profile step (dx, dz) has its outside at (dz, -dx) in x-z, and
+    // x × z = -y, so the corner order (i, j) (i, j+1) (i+1, j+1) faces outward.
+    for j in 0..layers {
+        for i in 0..m {
+            let (a, b, c, d) = (at(j, i), at(j, i + 1), at(j + 1, i + 1), at(j + 1, i));
+            triangles.push([a, c, b]);
+            triangles.push([a, d, c]);
+        }
+    }
+    for (j, outward_y) in [(0, false), (layers, true)] {
+        let c = positions.len() as u32;
+        positions.push(DVec3::new(centre[0], length * j as f64 / layers as f64, centre[1]));
+        for i in 0..m {
+            let (a, b) = (at(j, i), at(j, i + 1));
+            triangles.push(if outward_y { [c, b, a] } else { [c, a, b] });
+        }
+    }
+    TriMesh::new(positions, triangles)
+}
