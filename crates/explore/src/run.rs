@@ -11,7 +11,6 @@ use medialcad_cage::CageSize;
 use medialcad_fem::output::CaseResult;
 use medialcad_fem::model::FeModel;
 use medialcad_fem::run::run_fe;
-use medialcad_fem::FemError;
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_cad::write_step_with_bodies;
@@ -205,27 +204,14 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     Ok(report)
 }
 
-/// FE of one part at the study's element size (remeshed to it first, so that every part is
-/// meshed at the same resolution): the results per load case, written into `out_dir`. Where
-/// remeshing at the element size breaks the surface (thin rims only a few elements across can
-/// fold or tear), the surface is remeshed at half and a quarter of it, and the part itself is
-/// meshed as a last resort; the error of the last try is returned.
+/// FE of one part at the study's element size: the part is remeshed once to it (so that every
+/// part is meshed at the same resolution; isotropic remeshing keeps a clean closed surface free
+/// of crossings at any edge length), tet-meshed and solved; the results per load case, written
+/// into `out_dir`. A surface TetGen cannot mesh is an error naming the cause.
 pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<Vec<CaseResult>, ExploreError> {
-    let mut last = None;
-    for edge in [element_size, 0.5 * element_size, 0.25 * element_size] {
-        let remesh = RemeshOptions { target_edge_length: Some(edge), ..Default::default() };
-        let surface = isotropic_remesh(mesh, &remesh)?.mesh;
-        match run_fe(model, &[("design".to_string(), surface)], out_dir, progress) {
-            Ok(run) => return Ok(run.cases),
-            Err(e @ FemError::Meshing(_)) => last = Some(e),
-            Err(e) => return Err(e.into()),
-        }
-    }
-    match run_fe(model, &[("design".to_string(), mesh.clone())], out_dir, progress) {
-        Ok(run) => Ok(run.cases),
-        Err(FemError::Meshing(_)) => Err(last.map_or_else(|| ExploreError::Input("tet meshing failed".into()), Into::into)),
-        Err(e) => Err(e.into()),
-    }
+    let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
+    let surface = isotropic_remesh(mesh, &remesh)?.mesh;
+    Ok(run_fe(model, &[("design".to_string(), surface)], out_dir, progress)?.cases)
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.
