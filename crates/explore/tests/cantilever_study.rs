@@ -64,7 +64,7 @@ fn a_slab_study_is_reconstructed_inside_its_box_with_its_group_rim_options() {
 }
 
 #[test]
-#[ignore = "long (about 4 minutes), and issue 6 acceptance not met yet: the slab reconstruction's outline lies 0.2-0.3 mm beyond the design box along the chords (3 % of V outside), so no optimization point is feasible"]
+#[ignore = "long (about 5 minutes, not CI time), and issue 6 acceptance not met yet: the solid is inside the box now (0 % outside) but the k ratio is 1.05-1.06, as the coarse cage rounds the chord ends at the wall (one corner vertex where the proposal ends flat on the support face), which stop 0.5 mm short of x = 0"]
 fn cantilever_study_optimized_k_ratio_at_most_one_inside_the_box() {
     let study = load_study(&repo().join("studies/cantilever.toml")).expect("study");
     let out = repo().join("target/study-tests/cantilever");
