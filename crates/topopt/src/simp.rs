@@ -290,9 +290,14 @@ pub fn optimize(
         let compliance = analysis.compliance;
         let (dc, dv) = simp.sensitivities(&x, &phys, &analysis.energy, beta);
         let x_new = match options.update {
-            UpdateKind::Oc => oc_update(&x, &dc, &dv, &simp.design, options.move_limit, target, |xn| {
-                simp.volume(&simp.physical(xn, beta))
-            }),
+            UpdateKind::Oc => {
+                let volume = simp.volume(&phys);
+                oc_update(&x, &dc, &dv, &simp.design, options.move_limit, target, |xn| match options.projection {
+                    // Without projection the volume is linear in x: V(x_new) = V(x) + dv . (x_new - x).
+                    None => volume + (0..xn.len()).filter(|&e| simp.design[e]).map(|e| dv[e] * (xn[e] - x[e])).sum::<f64>(),
+                    Some(_) => simp.volume(&simp.physical(xn, beta)),
+                })
+            }
             UpdateKind::Mma => {
                 let c0 = *scale.get_or_insert(compliance.abs().max(f64::MIN_POSITIVE));
                 let df0dx: Vec<f64> = dc.iter().map(|d| d / c0).collect();
