@@ -11,7 +11,9 @@
 //! paths lose members at the nodes: the medial surface there switches between strips across the
 //! slab, the mid-plane and flange pairs.
 //!
-//! Both paths' pieces (sheets, tube networks) are then joined by bridge quads ([`crate::join`]).
+//! Both paths' cages are repaired by dropping the faces that cross others (mostly tube hub
+//! quads and strips passing each other at nodes, [`crate::intersect::drop_crossing_faces`]), and
+//! their pieces (sheets, tube networks) are then joined by bridge quads ([`crate::join`]).
 //!
 //! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
 //! the face budget, the one whose swept balls are closer to the surface (two-sided
@@ -40,6 +42,7 @@ use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
 use crate::doublets::remove_doublets;
+use crate::intersect::drop_crossing_faces;
 use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
@@ -179,6 +182,7 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     }
     let mut cages = Vec::new();
     for (mut mesh, mut groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
+        drop_crossing_faces(&mut mesh);
         remove_doublets(&mut mesh, &mut groups);
         let mut cage = map_radii(mesh, groups, &pruned, &options.radius)?;
         join_pieces(&mut cage, surface, &options.join);

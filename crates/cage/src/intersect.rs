@@ -1,11 +1,15 @@
 //! The "no cage face intersects another except along shared edges" check of issue 4: every cage
 //! face is fanned into triangles and the mesh crate's self-intersection test (grid broad phase,
 //! Möller 1997 triangle-triangle test) is run on them; triangles of faces sharing a vertex are
-//! not compared (they meet along that vertex or a shared edge).
+//! not compared (they meet along that vertex or a shared edge). [`drop_crossing_faces`] repairs a
+//! cage by removing faces until none crosses another.
 
 use medialcad_mesh::check::intersecting_triangles;
 use medialcad_mesh::types::bbox_of;
 use medialcad_mesh::{PolyMesh, TriMesh};
+
+use crate::stats::face_components;
+use crate::topology::polygon_edge_faces;
 
 /// Plane distance counted as zero, relative to the bounding-box diagonal.
 const RELATIVE_EPS: f64 = 1e-10;
@@ -34,4 +38,45 @@ pub fn face_intersections(mesh: &PolyMesh) -> Vec<[u32; 2]> {
     pairs.sort_unstable();
     pairs.dedup();
     pairs
+}
+
+/// Removes faces of `mesh` until no pair of [`face_intersections`] is left (a greedy cover of the
+/// crossing pairs): each time the face in most remaining pairs (ties: the smaller, then the
+/// later face; tube hubs and fans come last), skipping faces whose removal splits a piece of the
+/// cage when another one will do. Vertices are kept (unused ones are compacted later, see
+/// [`crate::doublets`]). Returns the number of faces removed.
+pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
+    let mut pairs = face_intersections(mesh);
+    let mut alive = vec![true; mesh.faces.len()];
+    let area = |f: usize| {
+        let face = &mesh.faces[f];
+        let p = |k: usize| mesh.positions[face[k] as usize];
+        (1..face.len().saturating_sub(1)).map(|i| 0.5 * (p(i) - p(0)).cross(p(i + 1) - p(0)).length()).sum::<f64>()
+    };
+    let pieces = |alive: &[bool]| {
+        let faces: Vec<Vec<u32>> = mesh.faces.iter().zip(alive).filter(|(_, a)| **a).map(|(f, _)| f.clone()).collect();
+        face_components(&polygon_edge_faces(&faces), faces.len())
+    };
+    let mut removed = 0;
+    while !pairs.is_empty() {
+        let mut degree = std::collections::BTreeMap::<u32, usize>::new();
+        pairs.iter().flatten().for_each(|&f| *degree.entry(f).or_default() += 1);
+        let mut order: Vec<u32> = degree.keys().copied().collect();
+        order.sort_by(|&a, &b| degree[&b].cmp(&degree[&a]).then(area(a as usize).total_cmp(&area(b as usize))).then(b.cmp(&a)));
+        let before = pieces(&alive);
+        let keeps_pieces = |f: u32| {
+            let mut trial = alive.clone();
+            trial[f as usize] = false;
+            pieces(&trial) <= before
+        };
+        let f = order.iter().copied().find(|&f| keeps_pieces(f)).unwrap_or(order[0]);
+        alive[f as usize] = false;
+        pairs.retain(|p| !p.contains(&f));
+        removed += 1;
+    }
+    mesh.faces = std::mem::take(&mut mesh.faces).into_iter().zip(&alive).filter(|(_, a)| **a).map(|(f, _)| f).collect();
+    if !mesh.face_group.is_empty() {
+        mesh.face_group = mesh.face_group.iter().zip(&alive).filter(|(_, a)| **a).map(|(g, _)| *g).collect();
+    }
+    removed
 }

@@ -1,7 +1,7 @@
 //! The "no cage face intersects another except along shared edges" check on hand-made quads.
 
 use glam::DVec3;
-use medialcad_cage::intersect::face_intersections;
+use medialcad_cage::intersect::{drop_crossing_faces, face_intersections};
 use medialcad_mesh::PolyMesh;
 
 fn mesh(positions: Vec<DVec3>, faces: Vec<Vec<u32>>) -> PolyMesh {
@@ -44,4 +44,18 @@ fn faces_meeting_along_shared_edges_do_not_count() {
     p.extend([DVec3::new(0.25, 0.25, 0.0), DVec3::new(0.75, 0.25, 0.0), DVec3::new(0.75, 0.75, 0.0), DVec3::new(0.25, 0.75, 0.0)]);
     faces.push(vec![i, i + 1, i + 2, i + 3]);
     assert_eq!(face_intersections(&mesh(p, faces)), vec![[0, 3]]);
+}
+
+#[test]
+fn the_face_crossing_most_others_is_dropped_first() {
+    // Two parallel unit squares at z = 0 and z = 0.2 (apart), and a vertical quad through both.
+    let mut p = square_at(0.0);
+    p.extend(square_at(0.2));
+    p.extend([DVec3::new(0.5, -0.5, -0.5), DVec3::new(0.5, 1.5, -0.5), DVec3::new(0.5, 1.5, 0.5), DVec3::new(0.5, -0.5, 0.5)]);
+    let mut m = PolyMesh { group_names: vec!["a".into(), "b".into()], face_group: vec![0, 0, 1], ..mesh(p, vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7], vec![8, 9, 10, 11]]) };
+    assert_eq!(face_intersections(&m), vec![[0, 2], [1, 2]]);
+    assert_eq!(drop_crossing_faces(&mut m), 1);
+    assert_eq!(m.faces, vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]], "the vertical quad goes, the squares stay");
+    assert_eq!(m.face_group, vec![0, 0]);
+    assert!(face_intersections(&m).is_empty());
 }
