@@ -80,10 +80,10 @@ fn ge_study_has_the_challenge_loads_on_both_bores() {
     assert!(solid > 0);
 }
 
-/// The shipped study, end to end (about 20 minutes on 2 cores):
+/// The shipped study, end to end (150 OC iterations, about 10 minutes on 2 cores at load 5):
 /// `cargo test --release -p medialcad-topopt --test ge_bracket -- --ignored`.
 #[test]
-#[ignore = "the full GE bracket optimization at 2 mm voxels, about 20 minutes"]
+#[ignore = "the full GE bracket optimization at 2 mm voxels, about 10 minutes"]
 fn ge_study_yields_one_connected_proposal() {
     let study = TopoptStudy::load(&study_path()).unwrap();
     let dir = std::env::temp_dir().join(format!("medialcad-topopt-ge-{}", std::process::id()));
