@@ -223,6 +223,51 @@ where
     (offsets, keys)
 }
 
+/// Bits per digit of [`radix_sort_by_key`] (2048 counters per digit).
+const RADIX_BITS: u32 = 11;
+/// Below this many items [`radix_sort_by_key`] uses the (stable) comparison sort.
+const RADIX_MIN: usize = 4096;
+
+/// Stable LSD radix sort (Knuth, TAOCP vol. 3, 5.2.5, radix sorting by least significant digit
+/// first) of `items` by the `u64` `key`: one pass counts all 11-bit digits, then one scatter
+/// per digit in which the keys differ. Equal keys keep their input order, so the result equals
+/// `sort_by_key`'s; with memory traffic linear per digit instead of the random bucket writes of
+/// a counting sort over millions of buckets.
+pub(crate) fn radix_sort_by_key<T: Copy + Default>(items: &mut Vec<T>, key: impl Fn(&T) -> u64) {
+    if items.len() < RADIX_MIN {
+        items.sort_by_key(&key);
+        return;
+    }
+    let top = items.iter().map(&key).max().unwrap_or(0);
+    let digits = (u64::BITS - top.leading_zeros()).div_ceil(RADIX_BITS) as usize;
+    let mask = (1u64 << RADIX_BITS) - 1;
+    let mut counts = vec![[0usize; 1 << RADIX_BITS]; digits];
+    for t in items.iter() {
+        let k = key(t);
+        for (d, c) in counts.iter_mut().enumerate() {
+            c[((k >> (d as u32 * RADIX_BITS)) & mask) as usize] += 1;
+        }
+    }
+    let mut buffer = vec![T::default(); items.len()];
+    for (d, c) in counts.iter_mut().enumerate() {
+        // A digit that all keys share leaves the order as it is.
+        if c.contains(&items.len()) {
+            continue;
+        }
+        let mut at = 0;
+        for slot in c.iter_mut() {
+            (*slot, at) = (at, at + *slot);
+        }
+        let shift = d as u32 * RADIX_BITS;
+        for t in items.iter() {
+            let slot = &mut c[((key(t) >> shift) & mask) as usize];
+            buffer[*slot] = *t;
+            *slot += 1;
+        }
+        std::mem::swap(items, &mut buffer);
+    }
+}
+
 /// Sorts `(bucket, key)` items by bucket, then by key: a [`counting_sort`] on the bucket (a
 /// vertex index below `n`) followed by small parallel sorts inside each bucket, much faster than
 /// one comparison sort over millions of edge or face keys. Returns the bucket offsets and the
@@ -271,6 +316,19 @@ mod tests {
         medialcad_mesh::smooth::laplacian_smooth(&mut a, &lists, 3, None);
         umbrella_smooth(&mut b, &Adjacency::from_triangles(5, &tris), 3, &[1.0]);
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn radix_sort_is_the_stable_sort() {
+        let mut rng = medialcad_mesh::geometry::SplitMix64::new(9);
+        // Keys spread over high and low digits with many repeats; payloads record input order.
+        let items: Vec<(u64, u32)> =
+            (0..3 * RADIX_MIN as u32).map(|i| (((rng.next_f64() * 300.0) as u64) << 40 | (rng.next_f64() * 5.0) as u64, i)).collect();
+        let mut sorted = items.clone();
+        radix_sort_by_key(&mut sorted, |t| t.0);
+        let mut expected = items;
+        expected.sort_by_key(|t| t.0);
+        assert_eq!(sorted, expected);
     }
 
     #[test]

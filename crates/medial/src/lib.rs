@@ -11,6 +11,7 @@ pub mod delaunay;
 pub mod distance;
 pub mod error;
 pub mod graph;
+pub mod inside;
 pub mod ma_format;
 pub mod medial_surface;
 pub mod near;
@@ -24,7 +25,6 @@ pub mod voronoi;
 use std::time::{Duration, Instant};
 
 use medialcad_mesh::check::validate::{require_finite, require_indices_in_range};
-use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::progress::Progress;
 use medialcad_mesh::TriMesh;
 
@@ -149,17 +149,17 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     });
     let points = &smoothed.positions;
     let mean_edge = mean_length(&surface.positions, &surface_edges);
-    // TetGen runs on one thread under its lock: the normals and the BVH of the inside test, which
-    // do not need the tetrahedra, are built on the other threads meanwhile.
-    let (del, (normals, bvh)) = stage(progress, &mut stats, "delaunay", || {
+    // TetGen runs on one thread under its lock: the normals and the ray-crossing grid of the
+    // inside test, which do not need the tetrahedra, are built on the other threads meanwhile.
+    let (del, (normals, crossings)) = stage(progress, &mut stats, "delaunay", || {
         rayon::join(
             || delaunay::delaunay(points),
-            || rayon::join(|| samples::area_weighted_normals(&smoothed), || TriangleBvh::new(&smoothed)),
+            || rayon::join(|| samples::area_weighted_normals(&smoothed), || inside::RayCrossings::new(points, &smoothed.triangles)),
         )
     });
     let del = del?;
     let nearest = distance::DelaunayWalk::new(points, &del);
-    let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &nearest, &bvh));
+    let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &nearest, &crossings));
     stats.tetrahedra = del.tets.len();
     stats.inside_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Inside).count();
     stats.degenerate_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Degenerate).count();

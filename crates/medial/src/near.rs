@@ -11,7 +11,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::graph::Adjacency;
+use crate::graph::{radix_sort_by_key, Adjacency};
 
 /// Points per sweep chunk (each chunk starts with four binary searches).
 const CHUNK: usize = 4096;
@@ -54,7 +54,8 @@ impl CellGrid {
         let mut grid = Self { lo, size, top: [0; 3], sorted: Vec::new(), keys: Vec::new(), at: Vec::new() };
         grid.top = grid.cell(hi);
         grid.sorted = points.par_iter().enumerate().map(|(i, &p)| (grid.key(p), i as u32)).collect();
-        grid.sorted.par_sort_unstable();
+        // Stable by key from index order: sorted by (key, index).
+        radix_sort_by_key(&mut grid.sorted, |e| e.0);
         grid.keys = grid.sorted.par_iter().map(|e| e.0).collect();
         grid.at = grid.sorted.par_iter().map(|e| points[e.1 as usize]).collect();
         Some(grid)
@@ -180,7 +181,7 @@ pub fn pairs_within(points: &[DVec3], radius: f64) -> Adjacency {
             found
         })
         .collect();
-    pairs.par_sort_unstable();
+    radix_sort_by_key(&mut pairs, |&(i, j)| (u64::from(i) << 32) | u64::from(j));
     let mut offsets = vec![0usize; n + 1];
     for &(i, _) in &pairs {
         offsets[i as usize + 1] += 1;

@@ -1,7 +1,6 @@
 //! The medial mesh: medial ball centres and radii with their connectivity (paper section 3.2).
 
 use glam::DVec3;
-use rayon::prelude::*;
 
 /// A discrete Medial Axis Transform: balls (centre, radius) connected by edges and triangles,
 /// possibly non-manifold; the in-memory form of the Q-MAT / Coverage Axis `.ma` file.
@@ -38,50 +37,32 @@ pub fn edges_with_isolated(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> Vec<[u32; 
 }
 
 /// [`edges_with_isolated`] and, per edge, the number of faces that use it (0 for an `extra`
-/// edge no face has; 1 on rims, 3 or more on junction seams). The edge slots are keyed by
-/// their smaller end and bucket-sorted ([`crate::graph::bucket_sort`]) by the larger end and a
-/// face flag; equal runs give the edge and its face count.
+/// edge no face has; 1 on rims, 3 or more on junction seams). Each edge slot becomes one `u64`
+/// (smaller end, larger end, face flag, packed to the bits the indices need), the slots are
+/// radix-sorted ([`crate::graph::radix_sort_by_key`]), and equal runs give the edge and its face
+/// count. Vertex indices must be below 2^31 (both ends and the flag fit in 64 bits).
 pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u32; 2]>, Vec<u32>) {
-    // (smaller end, larger end << 1 | from a face); self-loops go to a dropped bucket.
-    let slot = |[a, b]: [u32; 2], face: bool| {
-        if a == b {
-            (u32::MAX, 0)
-        } else {
-            (a.min(b), (u64::from(a.max(b)) << 1) | u64::from(face))
+    let top = faces.iter().flatten().chain(extra.iter().flatten()).copied().max().unwrap_or(0);
+    // Larger end and face flag below `shift`, smaller end above; self-loops are dropped.
+    let shift = u64::BITS - u64::from(top).leading_zeros() + 1;
+    let slot = |[a, b]: [u32; 2], face: bool| (a != b).then(|| (u64::from(a.min(b)) << shift) | (u64::from(a.max(b)) << 1) | u64::from(face));
+    let mut slots: Vec<u64> = Vec::with_capacity(3 * faces.len() + extra.len());
+    slots.extend(faces.iter().flat_map(|f| (0..3).filter_map(move |k| slot([f[k], f[(k + 1) % 3]], true))));
+    slots.extend(extra.iter().filter_map(|&e| slot(e, false)));
+    crate::graph::radix_sort_by_key(&mut slots, |&k| k);
+    let (mut edges, mut counts): (Vec<[u32; 2]>, Vec<u32>) = (Vec::new(), Vec::new());
+    let mut last = None;
+    for &k in &slots {
+        let edge = k >> 1;
+        if last != Some(edge) {
+            last = Some(edge);
+            edges.push([(k >> shift) as u32, (edge & ((1 << (shift - 1)) - 1)) as u32]);
+            counts.push(0);
         }
-    };
-    let mut pairs = vec![(0u32, 0u64); 3 * faces.len() + extra.len()];
-    let (face_slots, extra_slots) = pairs.split_at_mut(3 * faces.len());
-    face_slots.par_chunks_mut(3).zip(faces.par_iter()).with_min_len(1024).for_each(|(out, f)| {
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = slot([f[k], f[(k + 1) % 3]], true);
+        if let Some(c) = counts.last_mut() {
+            *c += (k & 1) as u32;
         }
-    });
-    extra_slots.par_iter_mut().zip(extra.par_iter()).for_each(|(o, &e)| *o = slot(e, false));
-    let n = pairs.iter().filter(|p| p.0 != u32::MAX).map(|&(a, _)| a as usize + 1).max().unwrap_or(0);
-    let (offsets, ends) = crate::graph::bucket_sort(n, &pairs);
-    let row = |a: usize| &ends[offsets[a]..offsets[a + 1]];
-    let first = |row: &[u64], k: usize| k == 0 || row[k - 1] >> 1 != row[k] >> 1;
-    let mut starts: Vec<usize> = (0..n).into_par_iter().map(|a| (0..row(a).len()).filter(|&k| first(row(a), k)).count()).collect();
-    let total = starts.iter().sum();
-    starts.insert(0, 0);
-    for a in 0..n {
-        starts[a + 1] += starts[a];
     }
-    let mut edges = vec![[0u32; 2]; total];
-    let mut counts = vec![0u32; total];
-    let rows = crate::graph::split_rows_mut(&mut edges, &starts).into_par_iter().zip(crate::graph::split_rows_mut(&mut counts, &starts));
-    rows.enumerate().with_min_len(1024).for_each(|(a, (e, c))| {
-        let row = row(a);
-        let mut out = 0;
-        for (k, &key) in row.iter().enumerate() {
-            if first(row, k) {
-                e[out] = [a as u32, (key >> 1) as u32];
-                out += 1;
-            }
-            c[out - 1] += (key & 1) as u32;
-        }
-    });
     (edges, counts)
 }
 

@@ -14,14 +14,14 @@
 //! at all four samples, outside when in front of all four (or outside the bounding box: hull
 //! tetrahedra of a flat face can put a far circumcentre behind all four normals). Mixed votes
 //! (sparse sampling, sharp edges, bad normals next to remeshing needles) are decided by the
-//! generalized winding number of the surface (`TriangleBvh::contains`).
+//! winding number of the surface as a signed count of ray crossings ([`crate::inside`]).
 
 use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
 use crate::distance::DelaunayWalk;
-use medialcad_mesh::geometry::TriangleBvh;
+use crate::inside::RayCrossings;
 
 /// Normalized volume `|det(b, c, d)| / (|b| |c| |d|)` (edge vectors from one corner; the inverse
 /// condition number of the circumcentre solve) below which a tetrahedron counts as flat.
@@ -74,7 +74,7 @@ pub fn voronoi_vertices(
     normals: &[DVec3],
     del: &Delaunay,
     nearest: &DelaunayWalk,
-    surface: &TriangleBvh,
+    surface: &RayCrossings,
 ) -> Voronoi {
     let Some((lo, hi)) = medialcad_mesh::types::bbox_of(points) else {
         return Voronoi::default();
