@@ -332,11 +332,14 @@ pub fn self_intersections(mesh: &TriMesh) -> usize {
     intersecting_triangles(mesh, 1e-10 * diagonal, RELATIVE_WELD_TOLERANCE * diagonal).len()
 }
 
-/// The snapping grid of Boolean operands: 2^-32 of the power of two above the largest coordinate
-/// magnitude (6e-8 mm for a part within 256 mm of the origin).
+/// The snapping grid of Boolean operands: 2^-40 of the power of two above the largest coordinate
+/// magnitude (2.3e-10 mm for a part within 256 mm of the origin). Coarser grids move the rounded
+/// vertices of a robust self-union's slivers far enough to make them cross: 2^-32 gave the GE
+/// reconstruction 6 crossing pairs, hence 6 to 20 after its union with any one body (0 at
+/// 2^-36 and finer).
 fn grid(meshes: &[&TriMesh]) -> f64 {
     let largest = meshes.iter().flat_map(|m| m.positions.iter()).map(|p| p.abs().max_element()).fold(1e-300, f64::max);
-    2f64.powi(largest.log2().ceil() as i32 - 32)
+    2f64.powi(largest.log2().ceil() as i32 - 40)
 }
 
 /// The mesh as a Manifold input, its coordinates rounded to multiples of `grid`: faces of two
