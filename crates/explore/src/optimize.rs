@@ -298,10 +298,7 @@ struct StudyProblem<'a> {
 impl StudyProblem<'_> {
     fn objective_of(&self, cases: &[CaseResult]) -> f64 {
         let k: Vec<f64> = cases.iter().map(|c| c.k).collect();
-        match self.objective {
-            Objective::SumK => k.iter().sum::<f64>() / self.reference_k.iter().sum::<f64>(),
-            Objective::WorstRatio => k.iter().zip(&self.reference_k).map(|(k, r)| k / r).fold(f64::NEG_INFINITY, f64::max),
-        }
+        objective_value(self.objective, &k, &self.reference_k)
     }
 
     fn constraints_of(&self, m: &Measured) -> Vec<f64> {
@@ -310,6 +307,14 @@ impl StudyProblem<'_> {
             g.push(100.0 * (m.volume / v - 1.0));
         }
         g
+    }
+}
+
+/// The `objective` of k per load case against the proposal's `reference` k.
+fn objective_value(objective: Objective, k: &[f64], reference: &[f64]) -> f64 {
+    match objective {
+        Objective::SumK => k.iter().sum::<f64>() / reference.iter().sum::<f64>(),
+        Objective::WorstRatio => k.iter().zip(reference).map(|(k, r)| k / r).fold(f64::NEG_INFINITY, f64::max),
     }
 }
 
@@ -467,6 +472,16 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         "\nObjective at the start {start_objective:.4}, best {best_objective:.4} (evaluation {}, {}); the best design is under `optimized/` with `optimized/edits.toml`.",
         found.best,
         if best.violation() <= 0.0 { "feasible" } else { "infeasible" }
+    );
+    let full = |model: &str| {
+        let k: Vec<f64> = context.rows.iter().chain(&rows).filter(|r| r.model == model).map(|r| r.k).collect();
+        objective_value(spec.objective, &k, &context.proposal_rows().iter().map(|r| r.k).collect::<Vec<_>>())
+    };
+    let _ = writeln!(
+        md,
+        "\nAt the study's FE settings the objective is {:.4} for the optimized design and {:.4} for the reconstruction (the evaluations' FE settings rank designs by their own figures).",
+        full("optimized"),
+        full("reconstruction")
     );
     if !timings.failures.is_empty() {
         let _ = writeln!(md, "\n{} evaluations failed (the first: {}); all are listed in `optimization.json`.", timings.failures.len(), timings.failures[0].1);
