@@ -77,7 +77,7 @@ fn load_selector_that_selects_nothing_is_named() {
 #[test]
 fn shipped_studies_load() {
     let dir = common::repo().join("studies");
-    for name in ["plate_holes.toml", "plate_holes_optimize.toml", "ge_bracket.toml"] {
+    for name in ["plate_holes.toml", "plate_holes_optimize.toml", "ge_bracket.toml", "simjeb_252.toml"] {
         load_study(&dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
     }
 }
