@@ -125,7 +125,7 @@ def main():
             "total_s": round(wall, 1),
             "per_iteration_s": round(loop / its, 2),
             "load_average": f"{la:.1f}",
-            "notes": f"grid rounded up to 200x104x56 for the multigrid (3.6M dofs, {peak_gb:.1f} GB peak); per iteration = "
+            "notes": f"grid rounded up to 200x104x56 for the multigrid, the padding's nodes left out (3.1M unknowns, {peak_gb:.1f} GB peak); per iteration = "
             "optimization loop time (with the final 1e-8 solve) / iterations, setup and output excluded; one run",
         })
     out = Path(args.output)
