@@ -11,8 +11,11 @@
 //! paths lose members at the nodes: the medial surface there switches between strips across the
 //! slab, the mid-plane and flange pairs.
 //!
-//! Both paths' cages are repaired by dropping the faces that cross others (mostly tube hub
-//! quads and strips passing each other at nodes, [`crate::intersect::drop_crossing_faces`]), and
+//! Both paths' cages are repaired by dropping the faces that span empty space (tube hub fans
+//! across the arms of a large node: on SimJEB 440 the balls-to-proposal distance falls from 13.6
+//! to 10.1 % of the diagonal, [`crate::intersect::drop_faces_outside`]) and those that cross
+//! others (mostly hub quads and strips passing each other at nodes,
+//! [`crate::intersect::drop_crossing_faces`]), and
 //! their pieces (sheets, tube networks) are then joined by bridge quads ([`crate::join`]).
 //!
 //! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
@@ -42,7 +45,7 @@ use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
 use crate::doublets::remove_doublets;
-use crate::intersect::drop_crossing_faces;
+use crate::intersect::{drop_crossing_faces, drop_faces_outside};
 use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
@@ -182,6 +185,7 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     }
     let mut cages = Vec::new();
     for (mut mesh, mut groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
+        drop_faces_outside(&mut mesh, surface);
         drop_crossing_faces(&mut mesh);
         remove_doublets(&mut mesh, &mut groups);
         let mut cage = map_radii(mesh, groups, &pruned, &options.radius)?;

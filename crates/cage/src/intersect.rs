@@ -6,6 +6,8 @@
 
 use medialcad_mesh::check::intersecting_triangles;
 use medialcad_mesh::types::bbox_of;
+use glam::DVec3;
+use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::stats::face_components;
@@ -74,9 +76,39 @@ pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
         pairs.retain(|p| !p.contains(&f));
         removed += 1;
     }
-    mesh.faces = std::mem::take(&mut mesh.faces).into_iter().zip(&alive).filter(|(_, a)| **a).map(|(f, _)| f).collect();
-    if !mesh.face_group.is_empty() {
-        mesh.face_group = mesh.face_group.iter().zip(&alive).filter(|(_, a)| **a).map(|(g, _)| *g).collect();
-    }
+    retain_faces(mesh, &alive);
     removed
+}
+
+/// Removes the faces of `mesh` that span empty space (tube hub fans across a node's arms, faces
+/// bridging a gap): the centroid lies outside `surface` by more than the mean distance of the
+/// corners to it (about their medial radius), so the ball swept there touches no material.
+/// Returns the number of faces removed.
+pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
+    if surface.triangles.is_empty() {
+        return 0;
+    }
+    let bvh = TriangleBvh::new(surface);
+    let distance = |q: DVec3| bvh.closest_point(q).map_or(0.0, |h| h.distance_squared.sqrt());
+    let alive: Vec<bool> = mesh
+        .faces
+        .iter()
+        .map(|face| {
+            let corners: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
+            let centroid = corners.iter().sum::<DVec3>() / corners.len() as f64;
+            let reach = corners.iter().map(|&c| distance(c)).sum::<f64>() / corners.len() as f64;
+            bvh.contains(centroid) || distance(centroid) <= reach
+        })
+        .collect();
+    retain_faces(mesh, &alive)
+}
+
+/// Keeps the faces of `mesh` (and their groups) marked in `alive`; returns how many went.
+fn retain_faces(mesh: &mut PolyMesh, alive: &[bool]) -> usize {
+    let before = mesh.faces.len();
+    mesh.faces = std::mem::take(&mut mesh.faces).into_iter().zip(alive).filter(|(_, a)| **a).map(|(f, _)| f).collect();
+    if !mesh.face_group.is_empty() {
+        mesh.face_group = mesh.face_group.iter().zip(alive).filter(|(_, a)| **a).map(|(g, _)| *g).collect();
+    }
+    before - mesh.faces.len()
 }

@@ -1,8 +1,9 @@
 //! The "no cage face intersects another except along shared edges" check on hand-made quads.
 
 use glam::DVec3;
-use medialcad_cage::intersect::{drop_crossing_faces, face_intersections};
-use medialcad_mesh::PolyMesh;
+use medialcad_cage::intersect::{drop_crossing_faces, drop_faces_outside, face_intersections};
+use medialcad_mesh::primitives::box_mesh;
+use medialcad_mesh::{PolyMesh, TriMesh};
 
 fn mesh(positions: Vec<DVec3>, faces: Vec<Vec<u32>>) -> PolyMesh {
     PolyMesh { positions, faces, ..Default::default() }
@@ -58,4 +59,19 @@ fn the_face_crossing_most_others_is_dropped_first() {
     assert_eq!(m.faces, vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]], "the vertical quad goes, the squares stay");
     assert_eq!(m.face_group, vec![0, 0]);
     assert!(face_intersections(&m).is_empty());
+}
+
+#[test]
+fn faces_spanning_empty_space_are_dropped() {
+    // Two slabs 2 thick, x in [0,4] and [8,12], with a gap between them: a quad on the first's
+    // mid-plane stays; one from slab to slab, whose middle lies 2 outside both (more than the
+    // corners' distance 1 to the surface), goes.
+    let slab = |x0: f64| box_mesh(DVec3::new(x0, 0.0, -1.0), DVec3::new(x0 + 4.0, 10.0, 1.0));
+    let (a, b) = (slab(0.0), slab(8.0));
+    let n = a.positions.len() as u32;
+    let slabs = TriMesh::new([a.positions, b.positions].concat(), [a.triangles, b.triangles.iter().map(|t| t.map(|v| v + n)).collect()].concat());
+    let p = [(1.0, 4.0), (3.0, 4.0), (3.0, 6.0), (1.0, 6.0), (1.0, 1.0), (11.0, 1.0), (11.0, 3.0), (1.0, 3.0)].map(|(x, y)| DVec3::new(x, y, 0.0));
+    let mut m = mesh(p.to_vec(), vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]]);
+    assert_eq!(drop_faces_outside(&mut m, &slabs), 1);
+    assert_eq!(m.faces, vec![vec![0, 1, 2, 3]]);
 }
