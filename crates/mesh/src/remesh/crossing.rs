@@ -32,23 +32,41 @@ pub struct CrossingGuard {
     /// Radius first frozen around a crossing (the target edge length).
     radius: f64,
     /// Faces of the current surface that crossed already (an input that was not clean); a
-    /// crossing between two of them is not the round's doing.
-    known: HashSet<FaceKey>,
+    /// crossing between two of them is not the round's doing. `None` until a round first finds
+    /// crossings (a clean input is never checked as a whole).
+    known: Option<HashSet<FaceKey>>,
 }
 
 impl CrossingGuard {
-    /// A guard for surfaces like `start` (whose crossings are known ones), freezing first within
-    /// `radius` of a new crossing.
+    /// A guard for surfaces like `start` (whose own crossings are known ones), freezing first
+    /// within `radius` of a new crossing.
     pub fn new(start: &HalfedgeMesh, radius: f64) -> Self {
         let diagonal = crate::types::bbox_of(&start.pos).map_or(0.0, |(lo, hi)| lo.distance(hi));
-        let mut guard = Self {
+        Self {
             eps: crate::check::RELATIVE_INTERSECTION_EPS * diagonal,
             touch: RELATIVE_WELD_TOLERANCE * diagonal,
             radius,
-            known: HashSet::new(),
+            known: None,
+        }
+    }
+
+    /// The faces of `pairs` in a pair that is not made of two known faces.
+    fn new_faces(&mut self, start: &HalfedgeMesh, pairs: &[[[DVec3; 3]; 2]]) -> Vec<[DVec3; 3]> {
+        if pairs.is_empty() {
+            return Vec::new();
+        }
+        let known = match self.known.take() {
+            Some(known) => known,
+            None => self.crossings(start).into_iter().flatten().map(face_key).collect(),
         };
-        guard.known = guard.crossings(start).into_iter().flatten().map(face_key).collect();
-        guard
+        let new = pairs
+            .iter()
+            .filter(|pair| !pair.iter().all(|&f| known.contains(&face_key(f))))
+            .flatten()
+            .copied()
+            .collect();
+        self.known = Some(known);
+        new
     }
 
     /// Run `round` on `mesh`; while the result has a crossing that is not a known one, start
@@ -62,15 +80,10 @@ impl CrossingGuard {
         for _ in 0..=MAX_REDOS {
             round(mesh);
             let all = self.crossings(mesh);
-            let new: Vec<[DVec3; 3]> = all
-                .iter()
-                .filter(|pair| !pair.iter().all(|&f| self.known.contains(&face_key(f))))
-                .flatten()
-                .copied()
-                .collect();
+            let new = self.new_faces(&start, &all);
             if new.is_empty() {
                 mesh.vertex_frozen.fill(false);
-                self.known = all.into_iter().flatten().map(face_key).collect();
+                self.known = Some(all.into_iter().flatten().map(face_key).collect());
                 return;
             }
             freeze_near(&start, &new, radius, &mut frozen);
@@ -152,7 +165,6 @@ mod tests {
     fn a_round_that_pushes_a_vertex_through_the_wall_is_undone() {
         let mut mesh = slab();
         let mut guard = CrossingGuard::new(&mesh, 1.0);
-        assert!(guard.known.is_empty());
         // Through the bottom face: the top faces at the corner cross the bottom ones.
         let through = DVec3::new(2.0, 2.0, -1.0);
         let mut moved = mesh.clone();
@@ -174,7 +186,7 @@ mod tests {
         // The top corner pulled across its fan onto the far side of the top face's diagonal
         // folds the top face pair over: they share an edge and overlap.
         mesh.pos[4] = DVec3::new(12.0, 12.0, 0.1);
-        let guard = CrossingGuard { eps: 1e-12, touch: 1e-9, radius: 1.0, known: HashSet::new() };
+        let guard = CrossingGuard { eps: 1e-12, touch: 1e-9, radius: 1.0, known: None };
         assert!(!guard.crossings(&mesh).is_empty());
     }
 }
