@@ -1,8 +1,6 @@
-//! The global safeguard against self-intersections: a remeshing round whose result has new
-//! crossing triangles is redone from its start with the vertices around the crossings frozen,
-//! so every round leaves the surface as free of crossings as it found it.
-
-use std::collections::HashSet;
+//! The global safeguard against self-intersections: a remeshing round whose result has crossing
+//! triangles is redone from its start with the vertices around the crossings frozen, so a
+//! surface free of crossings stays so through every round.
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -15,15 +13,6 @@ use crate::TriMesh;
 /// Redos of a round, the frozen radius doubling each time, before the round is skipped.
 const MAX_REDOS: usize = 6;
 
-/// A face by its three corner positions (bit patterns, sorted), which survives renumbering.
-type FaceKey = [[u64; 3]; 3];
-
-fn face_key(corners: [DVec3; 3]) -> FaceKey {
-    let mut key = corners.map(|p| p.to_array().map(f64::to_bits));
-    key.sort_unstable();
-    key
-}
-
 /// The crossing test of [`crate::check::check_and_repair`] (its plane and touch tolerances for
 /// a mesh of bounding-box diagonal `diagonal`), applied to remeshing rounds.
 pub struct CrossingGuard {
@@ -31,62 +20,52 @@ pub struct CrossingGuard {
     touch: f64,
     /// Radius first frozen around a crossing (the target edge length).
     radius: f64,
-    /// Faces of the current surface that crossed already (an input that was not clean); a
-    /// crossing between two of them is not the round's doing. `None` until a round first finds
-    /// crossings (a clean input is never checked as a whole).
-    known: Option<HashSet<FaceKey>>,
+    /// Whether the surface at the start of the next round is known to be free of crossings:
+    /// `None` for the input until a round first finds crossings (a clean input is never checked
+    /// whole); `Some(false)` (an input crossing itself, which remeshing cannot make clean) turns
+    /// the guard off.
+    clean: Option<bool>,
 }
 
 impl CrossingGuard {
-    /// A guard for surfaces like `start` (whose own crossings are known ones), freezing first
-    /// within `radius` of a new crossing.
+    /// A guard for surfaces of the size of `start`, freezing first within `radius` of a crossing.
     pub fn new(start: &HalfedgeMesh, radius: f64) -> Self {
         let diagonal = crate::types::bbox_of(&start.pos).map_or(0.0, |(lo, hi)| lo.distance(hi));
         Self {
             eps: crate::check::RELATIVE_INTERSECTION_EPS * diagonal,
             touch: RELATIVE_WELD_TOLERANCE * diagonal,
             radius,
-            known: None,
+            clean: None,
         }
     }
 
-    /// The faces of `pairs` in a pair that is not made of two known faces.
-    fn new_faces(&mut self, start: &HalfedgeMesh, pairs: &[[[DVec3; 3]; 2]]) -> Vec<[DVec3; 3]> {
-        if pairs.is_empty() {
-            return Vec::new();
-        }
-        let known = match self.known.take() {
-            Some(known) => known,
-            None => self.crossings(start).into_iter().flatten().map(face_key).collect(),
-        };
-        let new = pairs
-            .iter()
-            .filter(|pair| !pair.iter().all(|&f| known.contains(&face_key(f))))
-            .flatten()
-            .copied()
-            .collect();
-        self.known = Some(known);
-        new
-    }
-
-    /// Run `round` on `mesh`; while the result has a crossing that is not a known one, start
-    /// again from the mesh as it was, with every vertex within r of a face of such a crossing
-    /// frozen (r the radius, doubled at each redo); after [`MAX_REDOS`] redos the round is
-    /// skipped. Frozen marks are cleared at the end.
+    /// Run `round` on `mesh`; while the result has crossing triangles, start again from the mesh
+    /// as it was, with every vertex within r of a crossing face frozen (r the radius, doubled at
+    /// each redo); after [`MAX_REDOS`] redos the round is skipped. Frozen marks are cleared at the
+    /// end. When the input itself crosses, the round is kept as it is.
     pub fn run_round(&mut self, mesh: &mut HalfedgeMesh, mut round: impl FnMut(&mut HalfedgeMesh)) {
+        if self.clean == Some(false) {
+            round(mesh);
+            return;
+        }
         let start = mesh.clone();
         let mut frozen = vec![false; start.n_vertices()];
         let mut radius = self.radius;
         for _ in 0..=MAX_REDOS {
             round(mesh);
-            let all = self.crossings(mesh);
-            let new = self.new_faces(&start, &all);
-            if new.is_empty() {
+            let crossing: Vec<[DVec3; 3]> = self.crossings(mesh).into_iter().flatten().collect();
+            if crossing.is_empty() {
                 mesh.vertex_frozen.fill(false);
-                self.known = Some(all.into_iter().flatten().map(face_key).collect());
+                self.clean = Some(true);
                 return;
             }
-            freeze_near(&start, &new, radius, &mut frozen);
+            if self.clean.is_none() && !self.crossings(&start).is_empty() {
+                mesh.vertex_frozen.fill(false);
+                self.clean = Some(false);
+                return;
+            }
+            self.clean = Some(true);
+            freeze_near(&start, &crossing, radius, &mut frozen);
             *mesh = start.clone();
             mesh.vertex_frozen.clone_from(&frozen);
             radius *= 2.0;
@@ -181,12 +160,23 @@ mod tests {
     }
 
     #[test]
+    fn an_input_that_crosses_itself_turns_the_guard_off() {
+        let mut mesh = slab();
+        mesh.pos[4] = DVec3::new(2.0, 2.0, -1.0);
+        let mut guard = CrossingGuard::new(&mesh, 1.0);
+        let up = DVec3::new(2.0, 2.0, -2.0);
+        guard.run_round(&mut mesh, move_corner(up));
+        assert_eq!(mesh.pos[4], up);
+        assert_eq!(guard.clean, Some(false));
+    }
+
+    #[test]
     fn a_fold_around_a_vertex_counts() {
         let mut mesh = slab();
         // The top corner pulled across its fan onto the far side of the top face's diagonal
         // folds the top face pair over: they share an edge and overlap.
         mesh.pos[4] = DVec3::new(12.0, 12.0, 0.1);
-        let guard = CrossingGuard { eps: 1e-12, touch: 1e-9, radius: 1.0, known: None };
+        let guard = CrossingGuard { eps: 1e-12, touch: 1e-9, radius: 1.0, clean: None };
         assert!(!guard.crossings(&mesh).is_empty());
     }
 }
