@@ -2,8 +2,8 @@
 //! the dilated solid is one body). The sheet and tube paths stop short of each other: a tube's
 //! balls are those more than a radius from every sheet, and a junction chain may be missed
 //! between two sheets. Each gap is closed by a bridge quad from a boundary edge of one piece to
-//! the nearest edge of another (a rim edge, or an inner edge, which becomes a non-manifold
-//! junction edge as in the paper's T-joints), in the order of a minimum spanning forest over the
+//! the nearest edge of another (a rim edge, or, from a free strip end, an inner edge, which
+//! becomes a non-manifold junction edge as in the paper's T-joints), in the order of a minimum spanning forest over the
 //! pieces (Kruskal 1956: shortest bridges first, one per pair of pieces), and from every free
 //! strip end (an edge whose two corners have no other face) to the nearest edge of another group.
 //! A bridge is kept only when it spans material (its middle and the midpoints of its sides lie
@@ -65,7 +65,10 @@ pub fn join_pieces(cage: &mut Cage, surface: &TriMesh, options: &JoinOptions) ->
         for (to, to_faces) in &edges {
             let tf = to_faces[0];
             let other_piece = roots[ff as usize] != roots[tf as usize];
-            if !(other_piece || is_free && to_faces.iter().all(|&g| group(g) != group(ff))) || shares_vertex(from, to) {
+            // An inner target edge only for a free strip end (a T-joint); a rim edge elsewhere
+            // bridges rim to rim (the solid's rims then stay closed loops).
+            let target_ok = to_faces.len() == 1 || is_free;
+            if !target_ok || !(other_piece || is_free && to_faces.iter().all(|&g| group(g) != group(ff))) || shares_vertex(from, to) {
                 continue;
             }
             let scale = 0.25 * from.iter().chain(to).map(|&v| r[v as usize]).sum::<f64>();
