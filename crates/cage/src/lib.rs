@@ -9,7 +9,8 @@
 //! all-quad split; [`settle`] for rim points) and the Q-MAT path ([`qmat`]: sphere-quadric edge
 //! collapse; [`allquad`]: sheet groups, quad pairing; midpoint split); what is curve-like
 //! outside the sheets becomes [`tubes`] (one quad strip per branch, quad hubs at nodes); then
-//! [`radii`] (nearest-neighbour radii, smoothing, refinement).
+//! [`radii`] (nearest-neighbour radii, smoothing, refinement); faces outside the proposal or
+//! crossing others are dropped ([`intersect`]) and the pieces joined by bridge quads ([`join`]).
 //! [`user`] reads a hand-made cage instead; [`mod@write`] writes `cage.obj` and `cage_radii.csv`;
 //! [`stats`] counts quads, rims, junction edges and crossing faces ([`intersect`]);
 //! [`hausdorff`] measures the swept balls against the proposal.
