@@ -14,9 +14,9 @@ use crate::stats::face_components;
 use crate::topology::polygon_edge_faces;
 
 /// Plane distance counted as zero, relative to the bounding-box diagonal.
-const RELATIVE_EPS: f64 = 1e-10;
+pub(crate) const RELATIVE_EPS: f64 = 1e-10;
 /// Contact within this fraction of the diagonal of an edge of both triangles only touches.
-const RELATIVE_TOUCH: f64 = 1e-7;
+pub(crate) const RELATIVE_TOUCH: f64 = 1e-7;
 
 /// The pairs of faces `[f, g]` (f < g, sorted, unique) of `mesh` that cross or overlap.
 pub fn face_intersections(mesh: &PolyMesh) -> Vec<[u32; 2]> {

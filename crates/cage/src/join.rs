@@ -16,15 +16,10 @@ use medialcad_mesh::types::bbox_of;
 use medialcad_mesh::union_find::UnionFind;
 use medialcad_mesh::TriMesh;
 
+use crate::intersect::{RELATIVE_EPS, RELATIVE_TOUCH};
 use crate::stats::face_roots;
 use crate::topology::polygon_edge_faces;
 use crate::Cage;
-
-/// Plane distance counted as zero in the crossing test, relative to the cage's diagonal (as
-/// [`crate::intersect`]).
-const RELATIVE_EPS: f64 = 1e-10;
-/// Contact within this fraction of the diagonal of an edge of both triangles only touches.
-const RELATIVE_TOUCH: f64 = 1e-7;
 
 /// Parameters of [`join_pieces`].
 #[derive(Debug, Clone, PartialEq)]
