@@ -51,13 +51,14 @@ fn a_slab_study_is_reconstructed_inside_its_box_with_its_group_rim_options() {
     let outside = containment(&free, &space, 400_000);
     eprintln!("plate: without the box {:.2} % of V outside, {:.3} beyond; with it {inside:?}", 100.0 * outside.outside_fraction, outside.max_exceedance);
     assert!(outside.outside_fraction > 0.005, "{outside:?}");
-    // The study's rim reach (0.6 radii) replaces the cage's hint (0.125): the rims of the two
+    // The study's rim reach (0.6 radii) replaces the cage's hint: the rims of the two
     // holes reach further in, so the part has more volume.
     let hinted_options = medialcad_solid::SolidOptions { groups: Default::default(), ..options.solid.clone() };
     let (_, _, hinted) = edited_solid(&result.base_cage, &hinted_options, &options.edits).expect("solid");
     let rim = Target { kind: ParameterKind::RimScale, groups: "sheet*".into() };
     assert_eq!(rim.current(&result.base_cage, &options.solid, &options.edits).expect("rim"), 0.6);
-    assert_eq!(rim.current(&result.base_cage, &hinted_options, &options.edits).expect("rim"), 0.125, "the slab cage's hint");
+    let hint = result.base_cage.rim_hints["sheet0"].reach;
+    assert_eq!(rim.current(&result.base_cage, &hinted_options, &options.edits).expect("rim"), hint, "the slab cage's hint");
     let (v, v_hint) = (result.limit.signed_volume(), hinted.signed_volume());
     eprintln!("plate: V {v:.1} with rim_scale 0.6, {v_hint:.1} with the hint");
     assert!(v > v_hint * 1.005, "{v} vs {v_hint}");
