@@ -1,7 +1,8 @@
 //! Acceptance figures of issue 4 on real topology-optimization results: for each proposal (the
 //! bundled top3d cantilever and SimJEB designs, or the files given), repair, remesh and MAT at
 //! the CLI defaults, the automatic cage, its face count against the remeshed triangles and the
-//! two directions of the swept-ball Hausdorff distance as fractions of the bbox diagonal.
+//! two directions of the swept-ball Hausdorff distance as fractions of the bbox diagonal (and,
+//! printed, where each is found).
 //! Writes `reports/cage_acceptance.csv`. Run: `cargo run --release -p medialcad-cage --example
 //! cage_report [FILE...]`.
 
@@ -58,6 +59,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             d.proposal_to_cage.max / diagonal,
         );
         println!("{line}");
+        let [at_envelope, at_proposal] = d.worst;
+        println!("  farthest: ball envelope point {at_envelope:.2} from the proposal, proposal point {at_proposal:.2} from the balls");
         csv.push_str(&line);
         csv.push('\n');
     }

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use std::num::NonZero;
-use medialcad_mesh::geometry::{point_distances, sample_surface, DistanceStats, TriangleBvh};
+use medialcad_mesh::geometry::{sample_surface, DistanceStats, TriangleBvh};
 use medialcad_mesh::TriMesh;
 use rayon::prelude::*;
 
@@ -41,6 +41,9 @@ pub struct SweptHausdorff {
     pub proposal_to_cage: DistanceStats,
     pub max: f64,
     pub mean: f64,
+    /// Where each direction's largest distance is found: the envelope point farthest from the
+    /// proposal and the proposal point farthest from the envelope.
+    pub worst: [DVec3; 2],
 }
 
 /// Two-sided Hausdorff distance between the boundary of the union of the cage's balls and the
@@ -63,7 +66,8 @@ pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOption
             directions.iter().filter(move |d| !caps.iter().any(|&(u, t)| d.dot(u) > t)).map(move |d| c + r * *d)
         })
         .collect();
-    let to_proposal = point_distances(&envelope, &TriangleBvh::new(proposal));
+    let bvh = TriangleBvh::new(proposal);
+    let to_surface: Vec<f64> = envelope.par_iter().map(|&p| bvh.closest_point(p).map_or(0.0, |h| h.distance_squared.sqrt())).collect();
     let mut samples: Vec<DVec3> = sample_surface(proposal, options.proposal_samples, options.seed).iter().map(|s| s.point).collect();
     samples.extend_from_slice(&proposal.positions);
     let gap = |p: DVec3, j: u32| p.distance(balls[j as usize].0) - balls[j as usize].1;
@@ -74,13 +78,22 @@ pub fn cage_hausdorff(cage: &Cage, proposal: &TriMesh, options: &HausdorffOption
             index.within_reach(*p, first).map(|j| gap(*p, j)).fold(first, f64::min).abs()
         })
         .collect();
-    let to_envelope = DistanceStats { max: d.iter().copied().fold(0.0, f64::max), mean: d.iter().sum::<f64>() / d.len().max(1) as f64 };
+    let (to_proposal, at_envelope) = stats_and_worst(&to_surface, &envelope);
+    let (to_envelope, at_proposal) = stats_and_worst(&d, &samples);
     Ok(SweptHausdorff {
         cage_to_proposal: to_proposal,
         proposal_to_cage: to_envelope,
         max: to_proposal.max.max(to_envelope.max),
         mean: to_proposal.mean.max(to_envelope.mean),
+        worst: [at_envelope, at_proposal],
     })
+}
+
+/// Largest and mean of `d` and the point of `points` with the largest (the first of equals).
+fn stats_and_worst(d: &[f64], points: &[DVec3]) -> (DistanceStats, DVec3) {
+    let worst = (0..d.len()).fold(None, |best: Option<usize>, i| if best.is_none_or(|b| d[i] > d[b]) { Some(i) } else { best });
+    let max = worst.map_or(0.0, |i| d[i]);
+    (DistanceStats { max, mean: d.iter().sum::<f64>() / d.len().max(1) as f64 }, worst.map_or(DVec3::ZERO, |i| points[i]))
 }
 
 /// Balls whose signed distance starts the proposal points' search (the bound it gives prunes
