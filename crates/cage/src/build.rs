@@ -163,39 +163,82 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     let segmentation = segment_sheets(&pruned, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
     let curves = extract_curves(&pruned, &segmentation, options.junction_reach);
     progress.end();
-    let (sheet_path, edge) = sheet_quads(&pruned, &segmentation, &curves, surface.triangles.len(), options, progress)?;
     let budget = match options.size {
         CageSize::Auto => Some(auto_budget(options, surface)),
         CageSize::EdgeLength(_) => None,
         CageSize::Faces(n) => Some(n),
     };
-    let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !sheet_path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
-    let mut candidates = vec![with_tubes(&pruned, &kept, sheet_path.mesh, sheet_path.groups, edge, options)];
+    let finish = |(mesh, groups): (PolyMesh, Vec<u32>)| repaired_and_joined(mesh, groups, &pruned, surface, options);
+    // The sheet path, coarsened until the whole cage (tube strips and bridges, whose segment
+    // lengths follow the quad edge, included) fits the budget.
+    let mut sized = options.clone();
+    let (mut sheet_cage, mut edge);
+    let mut attempts = 0;
+    loop {
+        let (path, e) = sheet_quads(&pruned, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
+        let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
+        edge = e;
+        sheet_cage = finish(with_tubes(&pruned, &kept, path.mesh, path.groups, edge, options))?;
+        let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
+        match budget {
+            Some(n) if faces > n && attempts < BUDGET_ATTEMPTS => sized.size = CageSize::EdgeLength(edge * coarsening(faces, n)),
+            _ => break,
+        }
+        attempts += 1;
+    }
+    let mut cages: Vec<Cage> = sheet_cage.into_iter().collect();
     let all: Vec<[u32; 3]> = segmentation.sheets.iter().flat_map(|s| s.triangles.iter().copied()).collect();
     if !all.is_empty() {
         progress.begin("simplify (Q-MAT)", None);
         let (tubes, tube_groups) = with_tubes(&pruned, &all, PolyMesh::default(), Vec::new(), edge, options);
         let sheets = MedialMesh { faces: all.clone(), ..pruned.clone() };
-        let sheet_budget = budget.unwrap_or(candidates[0].0.faces.len()).saturating_sub(tubes.faces.len()).max(1);
-        let cage = qmat_quads(&sheets, surface, sheet_budget, options);
-        let (mut mesh, mut groups) = (cage.mesh, cage.vertex_group);
-        append(&mut mesh, &mut groups, tubes, tube_groups);
-        candidates.push((mesh, groups));
+        let target = budget.or(cages.first().map(|c| c.mesh.faces.len()));
+        let mut sheet_budget = target.unwrap_or(1).saturating_sub(tubes.faces.len()).max(1);
+        for attempt in 0..=BUDGET_ATTEMPTS {
+            let cage = qmat_quads(&sheets, surface, sheet_budget, options);
+            let (mut mesh, mut groups) = (cage.mesh, cage.vertex_group);
+            append(&mut mesh, &mut groups, tubes.clone(), tube_groups.clone());
+            let Some(cage) = finish((mesh, groups))? else { break };
+            let over = target.map_or(0, |n| cage.mesh.faces.len().saturating_sub(n));
+            if over == 0 || attempt == BUDGET_ATTEMPTS || sheet_budget == 1 {
+                cages.push(cage);
+                break;
+            }
+            // The bridges and repairs change the count: take the excess off the sheets.
+            sheet_budget = sheet_budget.saturating_sub(over).max(1);
+        }
         progress.end();
-    }
-    let mut cages = Vec::new();
-    for (mut mesh, mut groups) in candidates.into_iter().filter(|(m, _)| !m.faces.is_empty()) {
-        drop_faces_outside(&mut mesh, surface);
-        drop_crossing_faces(&mut mesh);
-        remove_doublets(&mut mesh, &mut groups);
-        let mut cage = map_radii(mesh, groups, &pruned, &options.radius)?;
-        join_pieces(&mut cage, surface, &options.join);
-        cages.push(cage);
     }
     if cages.is_empty() {
         return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
     }
     choose(cages, surface, budget, progress)
+}
+
+/// Rebuilds of a path to fit the face budget (the count after repair and bridges is known only
+/// once they are made).
+const BUDGET_ATTEMPTS: usize = 6;
+
+/// Factor on the quad edge length for a cage of `faces` faces to fit `budget`: sheet quads scale
+/// with the inverse square of the edge, tube strips with its inverse, bridges not at all, so the
+/// square root (the sheets' factor) is taken with a margin.
+fn coarsening(faces: usize, budget: usize) -> f64 {
+    1.05 * (faces as f64 / budget.max(1) as f64).sqrt()
+}
+
+/// The cage of a path's quads: faces spanning empty space and crossing faces dropped
+/// ([`crate::intersect`]), doublets merged, radii mapped from the pruned medial mesh, pieces
+/// joined ([`crate::join`]); `None` for no faces.
+fn repaired_and_joined(mut mesh: PolyMesh, mut groups: Vec<u32>, pruned: &MedialMesh, surface: &TriMesh, options: &CageOptions) -> Result<Option<Cage>, CageError> {
+    if mesh.faces.is_empty() {
+        return Ok(None);
+    }
+    drop_faces_outside(&mut mesh, surface);
+    drop_crossing_faces(&mut mesh);
+    remove_doublets(&mut mesh, &mut groups);
+    let mut cage = map_radii(mesh, groups, pruned, &options.radius)?;
+    join_pieces(&mut cage, surface, &options.join);
+    Ok(Some(cage))
 }
 
 /// The sheet-path cage of the mid-surface of a slab-shaped `surface` ([`crate::slab`]), its

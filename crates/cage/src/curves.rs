@@ -174,9 +174,10 @@ fn merge_short_runs(points: &[DVec3], mut runs: Vec<Run>, min_length: f64) -> Ve
     runs
 }
 
-/// The node within `tol` of `p` (by its first position), or a new one; `p` is added to its mean.
-fn node_at(curves: &mut Curves, book: &mut Book, p: DVec3, tol: f64) -> u32 {
-    let i = match curves.nodes.iter().position(|q| q.distance(p) <= tol) {
+/// The node within `tol` of `p` (by its first position) other than those in `taken`, or a new
+/// one; `p` is added to its mean.
+fn node_at(curves: &mut Curves, book: &mut Book, p: DVec3, tol: f64, taken: &[u32]) -> u32 {
+    let i = match (0..curves.nodes.len()).find(|&i| curves.nodes[i].distance(p) <= tol && !taken.contains(&(i as u32))) {
         Some(i) => i,
         None => {
             curves.nodes.push(p);
@@ -200,7 +201,13 @@ fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, curves: &mut Curves, book
     // Run r covers vertices start..start+len and the edge on to the next run's first vertex.
     let mut pieces = Vec::new();
     let mut remap: BTreeMap<u32, u32> = BTreeMap::new();
-    let starts: Vec<u32> = runs.iter().map(|r| node_at(curves, book, points[r.start], tol)).collect();
+    // Two run starts of one loop are never one node: where the loop passes close by itself
+    // (both sides of a narrow neck between junctions) that would drop the whole rim beyond.
+    let mut starts: Vec<u32> = Vec::with_capacity(runs.len());
+    for r in runs {
+        let node = node_at(curves, book, points[r.start], tol, &starts);
+        starts.push(node);
+    }
     for (i, r) in runs.iter().enumerate() {
         let pts: Vec<DVec3> = (0..=r.len).map(|k| points[(r.start + k) % n]).collect();
         let (a, b) = (starts[i], starts[(i + 1) % runs.len()]);
