@@ -6,7 +6,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::halfedge::HalfedgeMesh;
-use crate::check::{intersecting_triangles, triangle_intersection, RELATIVE_WELD_TOLERANCE};
+use super::overlap::{fan_is_flat_embedding, separated, wedges_overlap};
+use crate::check::{intersecting_triangles, RELATIVE_WELD_TOLERANCE};
 use crate::geometry::TriangleBvh;
 use crate::TriMesh;
 
@@ -41,12 +42,17 @@ impl CrossingGuard {
 
     /// Run `round` on `mesh`; while the result has crossing triangles, start again from the mesh
     /// as it was, with every vertex within r of a crossing face frozen (r the radius, doubled at
-    /// each redo); after [`MAX_REDOS`] redos the round is skipped. Frozen marks are cleared at the
+    /// each redo); after [`MAX_REDOS`] redos the round is skipped and `false` returned (a later
+    /// round would start from the same mesh and be skipped too). Frozen marks are cleared at the
     /// end. When the input itself crosses, the round is kept as it is.
-    pub fn run_round(&mut self, mesh: &mut HalfedgeMesh, mut round: impl FnMut(&mut HalfedgeMesh)) {
+    pub fn run_round(
+        &mut self,
+        mesh: &mut HalfedgeMesh,
+        mut round: impl FnMut(&mut HalfedgeMesh),
+    ) -> bool {
         if self.clean == Some(false) {
             round(mesh);
-            return;
+            return true;
         }
         let start = mesh.clone();
         let mut frozen = vec![false; start.n_vertices()];
@@ -57,12 +63,12 @@ impl CrossingGuard {
             if crossing.is_empty() {
                 mesh.vertex_frozen.fill(false);
                 self.clean = Some(true);
-                return;
+                return true;
             }
             if self.clean.is_none() && !self.crossings(&start).is_empty() {
                 mesh.vertex_frozen.fill(false);
                 self.clean = Some(false);
-                return;
+                return true;
             }
             self.clean = Some(true);
             freeze_near(&start, &crossing, radius, &mut frozen);
@@ -71,16 +77,19 @@ impl CrossingGuard {
             radius *= 2.0;
         }
         *mesh = start;
+        false
     }
 
     /// The pairs of live faces that cross or overlap: those without a common vertex by the
-    /// check's test, and those around a common vertex that meet beyond their shared corner or
-    /// edge (a fold), as corner triples.
+    /// check's test (less those [`separated`] by more than the touch tolerance), and those
+    /// around a common vertex whose wedges there overlap (a fold, [`wedges_overlap`]; fans that
+    /// [`fan_is_flat_embedding`] are skipped), as corner triples.
     fn crossings(&self, mesh: &HalfedgeMesh) -> Vec<[[DVec3; 3]; 2]> {
         let surface: TriMesh = mesh.to_trimesh();
         let mut pairs: Vec<[[DVec3; 3]; 2]> = intersecting_triangles(&surface, self.eps, self.touch)
             .into_iter()
             .map(|hit| hit.triangles.map(|t| surface.corners(t as usize)))
+            .filter(|[a, b]| !separated(a, b, self.touch))
             .collect();
         let folds: Vec<[[DVec3; 3]; 2]> = (0..mesh.n_vertices() as u32)
             .into_par_iter()
@@ -92,9 +101,12 @@ impl CrossingGuard {
                     .map(|h| mesh.face_corners(h))
                     .collect();
                 let mut found = Vec::new();
+                if !mesh.is_boundary_vertex(v) && fan_is_flat_embedding(&fan) {
+                    return found;
+                }
                 for (i, a) in fan.iter().enumerate() {
                     for b in &fan[i + 1..] {
-                        if triangle_intersection(a, b, self.eps, self.touch).is_some() {
+                        if wedges_overlap(a[0], [a[1], a[2]], [b[1], b[2]], self.eps) {
                             found.push([*a, *b]);
                         }
                     }

@@ -9,6 +9,7 @@ mod features;
 mod flip;
 mod guard;
 mod halfedge;
+mod overlap;
 mod project;
 mod relax;
 mod split;
@@ -132,13 +133,16 @@ pub fn isotropic_remesh_with_progress(
     progress.begin("remesh", Some(options.iterations as u64));
     let mut guard = crossing::CrossingGuard::new(&work, l);
     for _ in 0..options.iterations {
-        guard.run_round(&mut work, |work| {
+        let kept = guard.run_round(&mut work, |work| {
             split::split_long_edges(work, &limits, &projector);
             collapse::collapse_short_edges(work, &limits);
             flip::flip_edges(work);
             relax::tangential_relaxation(work, &projector);
         });
         progress.advance(1);
+        if !kept {
+            break;
+        }
     }
     progress.end();
     Ok(Remeshed {
