@@ -49,9 +49,10 @@ type Around = (u32, [u32; 2]);
 /// cycle starts at the smallest one, `t`, and leaves it through its face with `a`, `b` and the
 /// first other vertex of `t` (the order of the adjacency walk it replaces); each step
 /// enters a tetrahedron through one of its other vertices and leaves through the second. The
-/// face is selected when every tetrahedron is inside, the cycle closes (the edge is not on the
-/// hull, where the tetrahedra form an open fan) and some vertex sees `a` and `b` at least at the
-/// separation angle (`cos_min`). Returns the key `6 t + e` (`e`: the edge's index in
+/// face is selected when every tetrahedron is inside, some vertex sees `a` and `b` at least at
+/// the separation angle (`cos_min`; tested before the walk, over all the tetrahedra around the
+/// edge, which a closed cycle visits) and the cycle closes (the edge is not on the hull, where
+/// the tetrahedra form an open fan). Returns the key `6 t + e` (`e`: the edge's index in
 /// [`TET_EDGES`] of `t`) of a selected face.
 fn dual_face(
     incident: &[(u32, [u32; 4], bool)],
@@ -82,22 +83,24 @@ fn dual_face(
     };
     let e = TET_EDGES.iter().position(|&p| p == (i, j))?;
     let (pa, pb) = (points[tet[i] as usize], points[tet[j] as usize]);
+    // The separation angle does not depend on the cycle's order: tested first, so that the
+    // many interior edges of thin members that fail it are never walked.
+    let wide = around.iter().any(|&(s, _)| {
+        let c = vor.centres[s as usize];
+        let (u, w) = (pa - c, pb - c);
+        u.dot(w) <= cos_min * u.length() * w.length()
+    });
+    if !wide {
+        return None;
+    }
     let start = cycle.len();
-    let (mut cur, mut wide) = (t, false);
+    let mut cur = t;
     for _ in 0..around.len() {
         cycle.push(cur);
-        if !wide {
-            let c = vor.centres[cur as usize];
-            let (u, w) = (pa - c, pb - c);
-            wide = u.dot(w) <= cos_min * u.length() * w.length();
-        }
         let next = around.iter().find(|&&(s, o)| s != cur && o.contains(&leave));
         let Some(&(next, o)) = next else { break };
         if next == t {
-            if wide {
-                return Some(6 * t as u64 + e as u64);
-            }
-            break;
+            return Some(6 * t as u64 + e as u64);
         }
         leave = if o[0] == leave { o[1] } else { o[0] };
         cur = next;
@@ -176,7 +179,13 @@ impl Subcomplex {
 /// The samples of tetrahedron `t`, ascending (the touching samples of its circumball).
 pub(crate) fn sorted_tet(del: &Delaunay, t: u32) -> [u32; 4] {
     let mut tv = del.tets[t as usize];
-    tv.sort_unstable();
+    // The five compare-exchanges of the optimal sorting network for four items (Knuth, TAOCP
+    // vol. 3, 5.3.4), instead of a general sort called millions of times on four items.
+    for (i, j) in [(0, 1), (2, 3), (0, 2), (1, 3), (1, 2)] {
+        if tv[i] > tv[j] {
+            tv.swap(i, j);
+        }
+    }
     tv
 }
 

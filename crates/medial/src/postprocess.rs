@@ -12,7 +12,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::graph::{bucket_sort, counting_sort, umbrella_smooth, Adjacency};
-use crate::types::{edges_with_isolated, MedialMesh};
+use crate::types::{add_isolated_edges, MedialMesh};
 
 /// Cosine of the smallest angle (120 degrees, a 60-degree turn) between the two feature edges at
 /// a vertex that is still smoothed along its feature curve.
@@ -69,15 +69,16 @@ fn smoothing_neighbours(mesh: &MedialMesh, counts: &[u32]) -> Adjacency {
 /// distance (transitive merging would collapse whole densely sampled curves). Clusters are
 /// numbered by their seed, ascending. The neighbourhoods come from a parallel cell sort
 /// ([`crate::near`]); only the greedy pass is sequential. Returns (cluster of vertex,
-/// count).
-fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
+/// count, whether the vertex's cluster has other members).
+fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize, Vec<bool>) {
     let n = centres.len();
     if distance <= 0.0 || n < 2 {
-        return ((0..n as u32).collect(), n);
+        return ((0..n as u32).collect(), n, vec![false; n]);
     }
     // Per vertex, its neighbours with a larger index (the only ones the greedy pass can take).
     let near = crate::near::pairs_within(centres, distance);
     let mut cluster = vec![u32::MAX; n];
+    let mut merged = vec![false; n];
     let mut count = 0u32;
     for i in 0..n {
         if cluster[i] != u32::MAX {
@@ -87,11 +88,13 @@ fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize) {
         for &j in near.neighbours(i) {
             if cluster[j as usize] == u32::MAX {
                 cluster[j as usize] = count;
+                merged[i] = true;
+                merged[j as usize] = true;
             }
         }
         count += 1;
     }
-    (cluster, count as usize)
+    (cluster, count as usize, merged)
 }
 
 /// Per cluster, the sorted union of the touching samples (rows of `touching`) of its vertices.
@@ -112,14 +115,17 @@ fn merge_touching(touching: &Adjacency, cluster: &[u32], count: usize) -> Vec<Ve
         .collect()
 }
 
-/// Faces renumbered by `cluster`, without degenerate faces and without repeats of a vertex
-/// triple (the first occurrence is kept, in input order).
-fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
+/// Faces (distinct vertex triples) renumbered by `cluster`, without degenerate faces and without
+/// repeats of a vertex triple (the first occurrence is kept, in input order). Only faces with a
+/// `merged` vertex (one whose cluster has other members) can become degenerate or repeat another
+/// face, so only they are sorted.
+fn remap_faces(faces: &[[u32; 3]], cluster: &[u32], merged: &[bool]) -> Vec<[u32; 3]> {
     let mapped: Vec<[u32; 3]> = faces.par_iter().map(|f| f.map(|v| cluster[v as usize])).collect();
+    let touched = |i: usize| faces[i].iter().any(|&v| merged[v as usize]);
     let keys: Vec<(u32, ([u32; 2], u32))> = mapped
         .par_iter()
         .enumerate()
-        .filter(|(_, f)| f[0] != f[1] && f[1] != f[2] && f[2] != f[0])
+        .filter(|&(i, f)| touched(i) && f[0] != f[1] && f[1] != f[2] && f[2] != f[0])
         .map(|(i, f)| {
             let mut key = *f;
             key.sort_unstable();
@@ -128,7 +134,7 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
         .collect();
     let n = cluster.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let (offsets, sorted) = bucket_sort(n, &keys);
-    let mut keep = vec![false; mapped.len()];
+    let mut keep: Vec<bool> = (0..mapped.len()).into_par_iter().map(|i| !touched(i)).collect();
     for a in 0..n {
         let row = &sorted[offsets[a]..offsets[a + 1]];
         for (k, &(key, i)) in row.iter().enumerate() {
@@ -140,7 +146,22 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32]) -> Vec<[u32; 3]> {
     mapped.into_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
 }
 
-/// Smooths `mesh` (its vertex `i` touching the samples of row `i` of `touching`; `mesh.touching`
+/// The sorted unique `edges` renumbered by `cluster`, sorted and unique, without self-loops.
+/// Edges without a `merged` vertex keep their order (clusters are numbered by their seeds,
+/// ascending, and an unmerged vertex seeds its own), so only the others are sorted and then
+/// merged in ([`add_isolated_edges`]; the two sets are disjoint).
+fn remap_edges(edges: &[[u32; 2]], cluster: &[u32], merged: &[bool]) -> Vec<[u32; 2]> {
+    let touched = |e: &&[u32; 2]| e.iter().any(|&v| merged[v as usize]);
+    let map = |e: &[u32; 2]| e.map(|v| cluster[v as usize]);
+    let mut kept: Vec<[u32; 2]> = edges.par_iter().filter(|e| !touched(e)).map(map).collect();
+    let moved: Vec<[u32; 2]> = edges.par_iter().filter(touched).map(map).collect();
+    let mut counts = vec![0; kept.len()];
+    add_isolated_edges(&mut kept, &mut counts, &moved);
+    kept
+}
+
+/// Smooths `mesh` (faces: distinct, non-degenerate vertex triples, as those of a Voronoi
+/// subcomplex; its vertex `i` touching the samples of row `i` of `touching`; `mesh.touching`
 /// is not read; `face_counts[k]`: the faces of edge `k`, see
 /// [`crate::types::edges_and_face_counts`]) for `iterations` (paper: 5), merges vertices closer than `merge_distance`
 /// (paper: 25 % of the input's mean edge length) into their centroid, drops degenerate and
@@ -158,7 +179,7 @@ pub fn postprocess(
 ) -> MedialMesh {
     let mut smoothed = mesh.centres.clone();
     umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
-    let (cluster, count) = merge_clusters(&smoothed, merge_distance);
+    let (cluster, count, merged) = merge_clusters(&smoothed, merge_distance);
     // Vertices (centroids, touching unions, radii) and connectivity are independent.
     let ((centres, touching, radii), (faces, edges)) = rayon::join(
         || {
@@ -177,11 +198,8 @@ pub fn postprocess(
             // The remapped edges already contain every edge of the remapped faces (`mesh.edges`
             // holds all face edges), so they alone give the new edge list.
             rayon::join(
-                || remap_faces(&mesh.faces, &cluster),
-                || {
-                    let old_edges: Vec<[u32; 2]> = mesh.edges.par_iter().map(|e| e.map(|v| cluster[v as usize])).collect();
-                    edges_with_isolated(&[], &old_edges)
-                },
+                || remap_faces(&mesh.faces, &cluster, &merged),
+                || remap_edges(&mesh.edges, &cluster, &merged),
             )
         },
     );
@@ -191,6 +209,7 @@ pub fn postprocess(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::types::edges_with_isolated;
 
     fn face_counts(m: &MedialMesh) -> Vec<u32> {
         crate::types::edges_and_face_counts(&m.faces, &[]).1
