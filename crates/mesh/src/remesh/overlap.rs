@@ -90,7 +90,7 @@ pub fn wedges_overlap(v: DVec3, a: [DVec3; 2], b: [DVec3; 2], eps: f64) -> bool 
         let u = line.normalize();
         return [u, -u].into_iter().any(|s| {
             let (sa, sb) = (side(ea, na, s), side(eb, nb, s));
-            sa != Side::Outside && sb != Side::Outside && (sa == Side::Inside || sb == Side::Inside)
+            sa != Side::Outside && sb != Side::Outside && (sa == Side::Interior || sb == Side::Interior)
         });
     }
     coplanar_overlap(ea, eb, na, nb)
@@ -99,8 +99,8 @@ pub fn wedges_overlap(v: DVec3, a: [DVec3; 2], b: [DVec3; 2], eps: f64) -> bool 
 /// Where a direction lies against a wedge.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Side {
-    Inside,
-    OnSide,
+    Interior,
+    Edge,
     Outside,
 }
 
@@ -113,9 +113,9 @@ fn side(e: [DVec3; 2], n: DVec3, s: DVec3) -> Side {
     if alpha < -ANGLE_TOL || beta < -ANGLE_TOL {
         Side::Outside
     } else if alpha > ANGLE_TOL && beta > ANGLE_TOL {
-        Side::Inside
+        Side::Interior
     } else {
-        Side::OnSide
+        Side::Edge
     }
 }
 
