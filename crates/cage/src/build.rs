@@ -194,16 +194,20 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         let sheets = MedialMesh { faces: all.clone(), ..pruned.clone() };
         let target = budget.or(cages.first().map(|c| c.mesh.faces.len()));
         let mut sheet_budget = target.unwrap_or(1).saturating_sub(tubes.faces.len()).max(1);
+        let mut previous = usize::MAX;
         for attempt in 0..=BUDGET_ATTEMPTS {
             let cage = qmat_quads(&sheets, surface, sheet_budget, options);
             let (mut mesh, mut groups) = (cage.mesh, cage.vertex_group);
             append(&mut mesh, &mut groups, tubes.clone(), tube_groups.clone());
             let Some(cage) = finish((mesh, groups))? else { break };
             let over = target.map_or(0, |n| cage.mesh.faces.len().saturating_sub(n));
-            if over == 0 || attempt == BUDGET_ATTEMPTS || sheet_budget == 1 {
+            // The collapse stops above the budget (noise topology): a smaller target changes nothing.
+            let stuck = cage.mesh.faces.len() >= previous;
+            if over == 0 || stuck || attempt == BUDGET_ATTEMPTS || sheet_budget == 1 {
                 cages.push(cage);
                 break;
             }
+            previous = cage.mesh.faces.len();
             // The bridges and repairs change the count: take the excess off the sheets.
             sheet_budget = sheet_budget.saturating_sub(over).max(1);
         }

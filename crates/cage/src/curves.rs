@@ -174,6 +174,10 @@ fn merge_short_runs(points: &[DVec3], mut runs: Vec<Run>, min_length: f64) -> Ve
     runs
 }
 
+/// Neighbouring run starts of one loop further apart along it than this many node tolerances
+/// get their own nodes (see [`pieces_of`]).
+const SEPARATE_ALONG: f64 = 1.0;
+
 /// The node within `tol` of `p` (by its first position) other than those in `taken`, or a new
 /// one; `p` is added to its mean.
 fn node_at(curves: &mut Curves, book: &mut Book, p: DVec3, tol: f64, taken: &[u32]) -> u32 {
@@ -201,11 +205,21 @@ fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, curves: &mut Curves, book
     // Run r covers vertices start..start+len and the edge on to the next run's first vertex.
     let mut pieces = Vec::new();
     let mut remap: BTreeMap<u32, u32> = BTreeMap::new();
-    // Two run starts of one loop are never one node: where the loop passes close by itself
-    // (both sides of a narrow neck between junctions) that would drop the whole rim beyond.
-    let mut starts: Vec<u32> = Vec::with_capacity(runs.len());
-    for r in runs {
-        let node = node_at(curves, book, points[r.start], tol, &starts);
+    // Run starts of one loop become one node only when they are neighbours close along it (the
+    // short piece between them goes): where the loop passes close by itself (both sides of a
+    // narrow neck between junctions) one node would drop the whole rim between, or make the
+    // loop pass one node twice (its sheet would not mesh).
+    let run_length = |r: &Run| (0..r.len).map(|k| points[(r.start + k) % n].distance(points[(r.start + k + 1) % n])).sum::<f64>();
+    let m = runs.len();
+    let mut starts: Vec<u32> = Vec::with_capacity(m);
+    for (i, r) in runs.iter().enumerate() {
+        // Run j is the piece from its start to the next run's start.
+        let mergeable = |j: usize| {
+            let piece = if j + 1 == i { Some(&runs[j]) } else if j == 0 && i + 1 == m { Some(r) } else { None };
+            piece.is_some_and(|p| run_length(p) <= SEPARATE_ALONG * tol)
+        };
+        let taken: Vec<u32> = (0..i).filter(|&j| !mergeable(j)).map(|j| starts[j]).collect();
+        let node = node_at(curves, book, points[r.start], tol, &taken);
         starts.push(node);
     }
     for (i, r) in runs.iter().enumerate() {

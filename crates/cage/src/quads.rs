@@ -26,10 +26,12 @@ pub struct PlanarQuads {
 
 /// Meshes the region inside `loops` (closed polygons over `points`, even-odd rule) with
 /// triangles of area at most `max_area` before pairing; `midpoint(a, b)` returns the position of
-/// the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Returns
-/// `None` when the loops cannot be triangulated (self-intersecting after projection).
+/// the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Points that
+/// make the loops cross are left off them first ([`untangle`]). Returns `None` when the loops
+/// still cannot be triangulated.
 pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
     let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
+    let loops = &untangle(points, loops);
     let mut edges = Vec::new();
     for lp in loops {
         for k in 0..lp.len() {
@@ -63,6 +65,56 @@ pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint
     let mut quads = split_into_quads(positions, &polygons, points.len() as u32, midpoint);
     relax_interior(&mut quads, points.len(), SMOOTHING_ITERATIONS);
     Some(quads)
+}
+
+/// `loops` without the points that make their segments cross (a coarse loop through a narrow
+/// neck, or two loops close together, crossing in the sheet's plane): while segments cross, the
+/// end point of a crossing pair whose removal leaves the fewest crossings goes (loops keep three
+/// points); the points stay vertices of the triangulation.
+pub fn untangle(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let mut loops: Vec<Vec<u32>> = loops.to_vec();
+    loop {
+        let crossings = crossing_segments(points, &loops);
+        let Some(&(first, second)) = crossings.first() else { return loops };
+        let mut best: Option<(usize, usize, usize)> = None;
+        for (l, k) in [first, second].into_iter().flat_map(|(l, k)| [(l, k), (l, (k + 1) % loops[l].len())]) {
+            if loops[l].len() <= 3 {
+                continue;
+            }
+            let mut trial = loops.clone();
+            trial[l].remove(k);
+            let left = crossing_segments(points, &trial).len();
+            if best.is_none_or(|b| left < b.0) {
+                best = Some((left, l, k));
+            }
+        }
+        match best {
+            Some((left, l, k)) if left < crossings.len() => {
+                loops[l].remove(k);
+            }
+            _ => return loops,
+        }
+    }
+}
+
+/// Pairs of loop segments `((loop, k), (loop, k))` (segment k runs from point k to k + 1) that
+/// cross properly, not sharing an end point.
+fn crossing_segments(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<((usize, usize), (usize, usize))> {
+    let segments: Vec<(usize, usize, [u32; 2])> = loops.iter().enumerate().flat_map(|(l, lp)| (0..lp.len()).map(move |k| (l, k, [lp[k], lp[(k + 1) % lp.len()]]))).collect();
+    let side = |a: DVec2, b: DVec2, c: DVec2| (b - a).perp_dot(c - a);
+    let mut out = Vec::new();
+    for (i, &(l, k, [a, b])) in segments.iter().enumerate() {
+        for &(m, j, [c, d]) in &segments[i + 1..] {
+            if [a, b].iter().any(|v| *v == c || *v == d) {
+                continue;
+            }
+            let [pa, pb, pc, pd] = [a, b, c, d].map(|v| points[v as usize]);
+            if side(pa, pb, pc) * side(pa, pb, pd) < 0.0 && side(pc, pd, pa) * side(pc, pd, pb) < 0.0 {
+                out.push(((l, k), (m, j)));
+            }
+        }
+    }
+    out
 }
 
 /// Umbrella iterations applied to the interior vertices after the split.
