@@ -21,7 +21,11 @@
 //! Choice between the two (the criterion is the acceptance metric of issue 4): of the cages within
 //! the face budget, the one whose swept balls are closer to the surface (two-sided
 //! [`cage_hausdorff`]); the sheet path wins ties and is taken when there is no surface to measure
-//! against; when neither fits the budget, the cage with fewer faces. Both map their radii from
+//! against; when neither fits the budget, the cage with fewer faces. Each path is rebuilt
+//! coarser (the sheet path with a longer quad edge, the Q-MAT path with a smaller collapse
+//! target) until its whole cage, tube strips and bridges included, fits the budget: the bridges
+//! are known only after the repair, and without this the sheet path of SimJEB 631 (198 faces
+//! for a budget of 161) lost to a Q-MAT cage that misses an arm. Both map their radii from
 //! the pruned medial vertices (median of the nearest, [`crate::radii`]): on the top3d cantilever
 //! that reproduces the proposal better than keeping the Q-MAT optimal radii (swept-ball
 //! Hausdorff 2.22 / 5.38 % of the diagonal against 2.36 / 5.59 %, balls to proposal / proposal
