@@ -6,6 +6,7 @@
 use medialcad_fem::solve::csr::CsrMatrix;
 use rayon::prelude::*;
 
+use crate::stiffness::ReducedStiffness;
 use crate::TopoptError;
 
 /// Rows handled per rayon task.
@@ -13,6 +14,18 @@ const ROWS_PER_TASK: usize = 256;
 
 /// Entries per task of the column-wise dot products (fixed chunks: deterministic sums).
 const DOT_CHUNK: usize = 4096;
+
+/// The row-interleaved block of the free-dof parts of full-length vectors (one column each).
+pub fn interleave(system: &ReducedStiffness, vectors: &[Vec<f64>]) -> Vec<f64> {
+    let m = vectors.len();
+    let free: Vec<Vec<f64>> = vectors.iter().map(|v| system.restrict(v)).collect();
+    (0..system.n_free() * m).map(|idx| free[idx % m][idx / m]).collect()
+}
+
+/// Column `c` of a row-interleaved block of `k` columns.
+pub fn column(x: &[f64], k: usize, c: usize) -> Vec<f64> {
+    x.iter().skip(c).step_by(k).copied().collect()
+}
 
 /// Y = A X for row-interleaved blocks of `k` columns, rows in parallel (the inner loop
 /// unrolled for up to 4 columns).
@@ -76,7 +89,7 @@ pub fn block_pcg(
     b: &[f64],
     x: &mut [f64],
     k: usize,
-    precond: impl Fn(&[f64], &mut [f64]),
+    mut precond: impl FnMut(&[f64], &mut [f64]),
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<Vec<usize>, TopoptError> {
@@ -115,6 +128,9 @@ pub fn block_pcg(
         r.par_chunks_mut(k).zip(q.par_chunks(k)).for_each(|(rr, qr)| (0..k).for_each(|c| rr[c] -= alpha[c] * qr[c]));
         (0..k).filter(|&c| !done[c]).for_each(|c| iterations[c] += 1);
         done = residual_ok(&r).iter().zip(&done).map(|(now, before)| *now || *before).collect();
+        if done.iter().all(|d| *d) {
+            break;
+        }
         precond(&r, &mut z);
         let rz_new = block_dot(&r, &z, k);
         let beta: Vec<f64> = (0..k).map(|c| if done[c] { 0.0 } else { rz_new[c] / rz[c] }).collect();

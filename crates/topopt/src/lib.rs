@@ -3,10 +3,12 @@
 //! (Svanberg 1987) and the Heaviside projection of Wang, Lazarov & Sigmund 2011 as options.
 
 pub mod block;
+pub mod direct;
 pub mod error;
 pub mod filter;
 pub mod grid;
 pub mod hex8;
+pub mod mixed;
 pub mod mma;
 pub mod multigrid;
 pub mod oc;

@@ -127,6 +127,9 @@ impl ReducedStiffness {
     /// Writes the values of node `n`'s free rows (in pattern order) to the start of `out` and
     /// returns their number.
     fn node_rows(&self, ke: &Hex8Stiffness, moduli: &[f64], n: usize, out: &mut [f64]) -> usize {
+        if self.row_of_dof[3 * n..3 * n + 3].iter().all(|&r| r == FIXED) {
+            return 0;
+        }
         let grid = &self.grid;
         let [ix, iy, iz] = grid.node_coords(n);
         // acc[slot][i][j]: coupling of component i of n with component j of neighbour `slot`.

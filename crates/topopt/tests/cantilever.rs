@@ -85,26 +85,26 @@ fn cantilever_with_tip_skew(skew: f64) -> SimpProblem {
     SimpProblem { grid, roles: vec![ElementRole::Design; grid.n_elements()], fixed, load_cases: vec![(1.0, force)] }
 }
 
-/// The full run (200 OC iterations, 25-85 s on 2 cores shared with other jobs, load average
-/// 5 to 8, direct solver): `cargo test --release -p medialcad-topopt --test cantilever --
-/// --ignored`. It stops at maxloop with change 0.010-0.03: the OC steps are those of top3d, but
-/// the y-symmetric problem leaves its symmetric saddle by round-off, later here than in the
-/// reference runs (largest changes around iterations 70-100), so tolx is not reached by 200;
-/// the next test breaks the symmetry by a small skew and converges.
+/// The full run (up to 200 OC iterations, 15-30 s on 2 cores shared with other jobs, direct
+/// solver): `cargo test --release -p medialcad-topopt --test cantilever -- --ignored`. The OC
+/// steps are those of top3d, but the y-symmetric problem leaves its symmetric saddle by
+/// round-off, so whether tolx is reached by 200 iterations depends on round-off (with the f64
+/// factor it was not, change 0.010-0.03; with the refined f32 factor it is, at 157); the next
+/// test breaks the symmetry by a small skew.
 #[test]
-#[ignore = "full 60x4x20 optimization, 25-85 s; the reduced test below always runs"]
+#[ignore = "full 60x4x20 optimization, 15-30 s; the reduced test below always runs"]
 fn top3d_cantilever_matches_reference() {
     check_against_reference(&cantilever());
 }
 
 /// The same with the y symmetry broken by a relative 1e-8 on one tip load: the OC loop then
-/// leaves the symmetric saddle early and stops at tolx within 200 iterations (148 here).
+/// leaves the symmetric saddle early and stops at tolx within 200 iterations (144 here).
 /// Whether it does is sensitive to round-off: with the AMD-ordered factor a skew of 1e-11 (the
 /// round-off asymmetry of the reference runs after one iteration, see setup.json) sufficed (134
 /// iterations); with the nested-dissection order 1e-11, 1e-10 and 1e-6 end at 200 iterations
 /// with the change near 0.011, all still within the reference checks.
 #[test]
-#[ignore = "full 60x4x20 optimization, 25-80 s"]
+#[ignore = "full 60x4x20 optimization, 15-30 s"]
 fn top3d_cantilever_converges_once_symmetry_is_broken() {
     let result = check_against_reference(&cantilever_with_tip_skew(1e-8));
     assert!(result.converged, "{} iterations", result.history.len());

@@ -8,13 +8,15 @@ use medialcad_topopt::mma::{Mma, MmaOptions, MmaPoint};
 use medialcad_topopt::projection::Projection;
 use medialcad_topopt::{optimize, ElementRole, Grid, SimpOptions, SimpProblem, SimpResult, SolverKind, UpdateKind};
 
-/// A 24 x 2 x 8 cantilever: face x = 0 fixed, unit load down along the tip line x = 24, z = 0.
+/// A 24 x 4 x 8 cantilever: face x = 0 fixed, unit load down along the tip line x = 24, z = 0.
+/// (At 2 elements across, OC's result depends on perturbations of 1e-10 in the loads: 382 or
+/// 359 to 365 after 150 iterations, in f64 as in f32; at 4 it is the same to 1e-4 either way.)
 fn small_cantilever() -> SimpProblem {
-    let grid = Grid { nelx: 24, nely: 2, nelz: 8, h: 1.0, origin: DVec3::ZERO };
+    let grid = Grid { nelx: 24, nely: 4, nelz: 8, h: 1.0, origin: DVec3::ZERO };
     let fixed: Vec<bool> = (0..3 * grid.n_nodes()).map(|d| grid.node_coords(d / 3)[0] == 0).collect();
     let mut force = vec![0.0; 3 * grid.n_nodes()];
-    for iy in 0..=2 {
-        force[3 * grid.node([24, iy, 0]) + 2] = -1.0 / 3.0;
+    for iy in 0..=4 {
+        force[3 * grid.node([24, iy, 0]) + 2] = -1.0 / 5.0;
     }
     SimpProblem { grid, roles: vec![ElementRole::Design; grid.n_elements()], fixed, load_cases: vec![(1.0, force)] }
 }

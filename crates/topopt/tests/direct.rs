@@ -1,0 +1,100 @@
+//! The direct solver: the f32 factor refined by CG (Buttari et al. 2008) meets the f64 residual
+//! target on a high-contrast SIMP stiffness and gives the compliance of an f64 factor, and the
+//! void's nodes left out of the system stiffen it by no more than 1e-4 of the compliance (a
+//! tenth of the 0.1 % allowed; the Emin springs they remove are 1e-9 of E0) and come back when
+//! their elements regain stiffness.
+
+use glam::DVec3;
+use medialcad_fem::solve::cholesky::CholeskyFactor;
+use medialcad_topopt::direct::DirectSolver;
+use medialcad_topopt::hex8::Hex8Stiffness;
+use medialcad_topopt::mixed::MixedCholesky;
+use medialcad_topopt::stiffness::ReducedStiffness;
+use medialcad_topopt::Grid;
+
+const EMIN: f64 = 1e-9;
+
+/// A 16 x 4 x 6 grid clamped at x = 0 with a unit load down at the tip (16, 2, 0) and one
+/// sideways at (16, 4, 6).
+fn cantilever() -> (Grid, Vec<bool>, Vec<Vec<f64>>) {
+    let grid = Grid { nelx: 16, nely: 4, nelz: 6, h: 1.0, origin: DVec3::ZERO };
+    let fixed = (0..3 * grid.n_nodes()).map(|d| grid.node_coords(d / 3)[0] == 0).collect();
+    let mut f = vec![0.0; 3 * grid.n_nodes()];
+    f[3 * grid.node([16, 2, 0]) + 2] = -1.0;
+    let mut g = vec![0.0; 3 * grid.n_nodes()];
+    g[3 * grid.node([16, 4, 6]) + 1] = 1.0;
+    (grid, fixed, vec![f, g])
+}
+
+/// SIMP moduli Emin + x^3 (1 - Emin) of pseudo-random densities, x = 0 (void) in the elements
+/// with `void(ix, iy, iz)`.
+fn moduli(grid: &Grid, void: impl Fn([usize; 3]) -> bool) -> Vec<f64> {
+    let mut state = 7u64;
+    (0..grid.n_elements())
+        .map(|e| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let x = if void(grid.element_coords(e)) { 0.0 } else { (state >> 11) as f64 / (1u64 << 53) as f64 };
+            EMIN + x.powi(3) * (1.0 - EMIN)
+        })
+        .collect()
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[test]
+fn single_precision_factor_refined_to_double_accuracy() {
+    let (grid, fixed, loads) = cantilever();
+    let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
+    let system = ReducedStiffness::new(grid, &fixed).unwrap();
+    let k = system.assemble(&ke, &moduli(&grid, |_| false));
+    let mut factor = MixedCholesky::analyse(&k, &system.nested_dissection_order()).unwrap();
+    factor.factorize(&k).unwrap();
+    assert!(factor.is_single());
+    let (f, g) = (system.restrict(&loads[0]), system.restrict(&loads[1]));
+    let b: Vec<f64> = f.iter().zip(&g).flat_map(|(a, b)| [*a, *b]).collect();
+    let mut x = vec![0.0; b.len()];
+    let steps = factor.solve(&k, &b, &mut x, 2, 1e-10).unwrap();
+    assert!(steps.iter().all(|&s| s > 0 && s < 10), "{steps:?}");
+    let double = CholeskyFactor::new(&k).unwrap();
+    for (c, rhs) in [f, g].iter().enumerate() {
+        let u: Vec<f64> = x.iter().skip(c).step_by(2).copied().collect();
+        let mut ku = vec![0.0; u.len()];
+        k.mul_vec(&u, &mut ku);
+        let residual = ku.iter().zip(rhs).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt();
+        assert!(residual <= 1e-10 * dot(rhs, rhs).sqrt(), "load {c}: residual {residual:e}");
+        let mut exact = rhs.clone();
+        double.solve_in_place(&mut exact);
+        let (mixed, direct) = (dot(rhs, &u), dot(rhs, &exact));
+        assert!((mixed / direct - 1.0).abs() < 1e-9, "load {c}: compliance {mixed} vs f64 factor {direct}");
+    }
+}
+
+#[test]
+fn void_nodes_are_left_out_and_come_back() {
+    let (grid, fixed, loads) = cantilever();
+    let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
+    // A void block through the thickness in the middle of the span, away from the loads.
+    let hole = |[ix, _, iz]: [usize; 3]| (5..11).contains(&ix) && (1..5).contains(&iz);
+    let with_hole = moduli(&grid, hole);
+    let compliance = |solver: &mut DirectSolver, moduli: &[f64]| -> Vec<f64> {
+        let (u, _) = solver.solve(&ke, moduli, &loads, 1e-12).unwrap();
+        loads.iter().zip(&u).map(|(f, u)| dot(f, u)).collect()
+    };
+    let mut full = DirectSolver::new(grid, fixed.clone(), None).unwrap();
+    let mut reduced = DirectSolver::new(grid, fixed, Some(EMIN)).unwrap();
+    let (exact, dropped) = (compliance(&mut full, &with_hole), compliance(&mut reduced, &with_hole));
+    // The 5 x 5 x 3 nodes inside the hole (x 6..=10, all y, z 2..=4) are left out.
+    assert_eq!(reduced.left_out_nodes(), 5 * 5 * 3);
+    for (e, d) in exact.iter().zip(&dropped) {
+        assert!(*d <= e * (1.0 + 1e-12) && (d / e - 1.0).abs() < 1e-4, "compliance {d} without the void nodes, {e} with them");
+    }
+    // Filling the hole again must bring its nodes back: exact compliance.
+    let solid = moduli(&grid, |_| false);
+    let (exact, refilled) = (compliance(&mut full, &solid), compliance(&mut reduced, &solid));
+    assert_eq!(reduced.left_out_nodes(), 0);
+    for (e, r) in exact.iter().zip(&refilled) {
+        assert!((r / e - 1.0).abs() < 1e-10, "compliance {r} after refilling, {e} exact");
+    }
+}
