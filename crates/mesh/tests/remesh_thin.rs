@@ -7,7 +7,7 @@ mod shapes;
 use glam::DVec3;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::geometry::{hausdorff_sampled, TriangleBvh};
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+use medialcad_mesh::remesh::{isotropic_remesh, AdaptiveSizing, RemeshOptions};
 use medialcad_mesh::TriMesh;
 use shapes::{extruded, grid_box};
 
@@ -47,14 +47,47 @@ fn wedge() -> TriMesh {
     extruded(&[[0.0, 0.0], [10.0, 0.0], [10.0, 1.0]], [7.0, 0.3], 10.0, 0.1)
 }
 
+/// Radius of the rounded rims of [`rimmed_plate`].
+const RIM: f64 = 0.5;
+/// Width (x) and length (y) of [`rimmed_plate`].
+const PLATE: f64 = 10.0;
+
+/// A 10 x 10 plate of thickness 2 `RIM` whose two long edges are semicircular rims of radius
+/// `RIM` (a stadium profile in x-z, 64 segments per rim, extruded along y): the thin rounded
+/// rims of a reconstruction. Its exact volume is [`rimmed_plate_volume`].
+fn rimmed_plate() -> TriMesh {
+    let mut profile = vec![[RIM, 0.0], [PLATE - RIM, 0.0]];
+    let arc = |centre: f64, from: f64| {
+        (1..64).map(move |k| {
+            let t = from + std::f64::consts::PI * k as f64 / 64.0;
+            [centre + RIM * t.cos(), RIM + RIM * t.sin()]
+        })
+    };
+    profile.extend(arc(PLATE - RIM, -std::f64::consts::FRAC_PI_2));
+    profile.extend([[PLATE - RIM, 2.0 * RIM], [RIM, 2.0 * RIM]]);
+    profile.extend(arc(RIM, std::f64::consts::FRAC_PI_2));
+    extruded(&profile, [0.5 * PLATE, RIM], PLATE, 0.2)
+}
+
+/// Volume of the exact (circular) stadium plate.
+fn rimmed_plate_volume() -> f64 {
+    ((PLATE - 2.0 * RIM) * 2.0 * RIM + std::f64::consts::PI * RIM * RIM) * PLATE
+}
+
 /// Remesh `input` at `l` and check: one closed manifold body, no self-intersecting pair (the
 /// test TetGen's input check uses), every vertex on the input, Hausdorff distance at most l / 2.
 fn assert_clean_remesh(name: &str, input: &TriMesh, l: f64) {
+    let options = RemeshOptions { target_edge_length: Some(l), ..Default::default() };
+    assert_clean_remesh_with(name, input, &options);
+}
+
+/// [`assert_clean_remesh`] with `options` (whose target length is given); returns the result.
+fn assert_clean_remesh_with(name: &str, input: &TriMesh, options: &RemeshOptions) -> TriMesh {
+    let l = options.target_edge_length.expect("a target length");
     let (_, before) = check_and_repair(input, &RepairOptions::default()).expect("check input");
     assert!(before.is_closed_manifold() && before.self_intersections.pairs == 0, "{name}: input");
     assert!(input.signed_volume() > 0.0, "{name}: input inside out");
-    let options = RemeshOptions { target_edge_length: Some(l), ..Default::default() };
-    let out = isotropic_remesh(input, &options).expect("remesh").mesh;
+    let out = isotropic_remesh(input, options).expect("remesh").mesh;
     let (_, report) = check_and_repair(&out, &RepairOptions::default()).expect("check output");
     assert!(report.is_closed_manifold(), "{name} at L = {l}: not a closed manifold");
     assert_eq!(report.bodies.len(), 1, "{name} at L = {l}: bodies");
@@ -70,6 +103,7 @@ fn assert_clean_remesh(name: &str, input: &TriMesh, l: f64) {
     }
     let h = hausdorff_sampled(input, &out, 20_000, 3).max;
     assert!(h <= 0.5 * l, "{name} at L = {l}: Hausdorff {h}");
+    out
 }
 
 #[test]
@@ -86,4 +120,31 @@ fn creased_thin_sections_stay_clean_above_their_thickness() {
         assert_clean_remesh("angle section", &angle_section(), l);
         assert_clean_remesh("wedge", &wedge(), l);
     }
+}
+
+#[test]
+fn curvature_adapted_remeshing_keeps_the_volume_of_thin_rounded_rims() {
+    let (input, exact) = (rimmed_plate(), rimmed_plate_volume());
+    let l = 1.5;
+    let uniform = RemeshOptions { target_edge_length: Some(l), ..Default::default() };
+    let adaptive = RemeshOptions { adaptive: Some(AdaptiveSizing::for_element_size(l)), ..uniform.clone() };
+    let loss = |out: &TriMesh| (exact - out.signed_volume()) / exact;
+    // (The uniform result is not checked further: its chords across the rims are also more
+    // than L / 2 from the input.)
+    let flat = isotropic_remesh(&input, &uniform).expect("remesh").mesh;
+    let rounded = assert_clean_remesh_with("rimmed plate, adaptive", &input, &adaptive);
+    let (flat_loss, rounded_loss) = (loss(&flat), loss(&rounded));
+    eprintln!(
+        "rimmed plate at L = {l}: volume loss uniform {:.2} % ({} triangles), adaptive {:.2} % ({} triangles)",
+        100.0 * flat_loss,
+        flat.triangles.len(),
+        100.0 * rounded_loss,
+        rounded.triangles.len()
+    );
+    assert!(flat_loss > 0.02, "the uniform remesher keeps the rims: {flat_loss}");
+    assert!(rounded_loss.abs() < 0.01, "adaptive volume loss {rounded_loss}");
+    // Flat parts stay coarse: far fewer triangles than a uniform mesh at the smallest size.
+    let fine = RemeshOptions { target_edge_length: Some(l / 8.0), ..Default::default() };
+    let finest = isotropic_remesh(&input, &fine).expect("remesh").mesh;
+    assert!(3 * rounded.triangles.len() < finest.triangles.len());
 }

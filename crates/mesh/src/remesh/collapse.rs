@@ -2,20 +2,21 @@
 
 use super::guard::{face_ok, reference};
 use super::halfedge::{HalfedgeMesh, NONE};
-use super::Limits;
+use super::{is_too_long, is_too_short};
 
 /// Collapse every edge shorter than the lower limit into one of its end points (pmp-library's
 /// rules): never remove a locked vertex, move a feature vertex only along its feature line, never
 /// collapse a non-manifold-making edge (link condition), never create an edge above the upper
 /// limit, never turn a face over; prefer keeping the vertex of higher valence.
-pub fn collapse_short_edges(mesh: &mut HalfedgeMesh, limits: &Limits) {
+pub fn collapse_short_edges(mesh: &mut HalfedgeMesh) {
     for e in 0..mesh.n_edges() as u32 {
         if mesh.edge_deleted[e as usize] || mesh.touches_frozen(e) {
             continue;
         }
         let h01 = 2 * e;
         let (v0, v1) = (mesh.tail(h01), mesh.head(h01));
-        if !limits.is_too_short(mesh.pos[v0 as usize], mesh.pos[v1 as usize]) {
+        let (s0, s1) = (mesh.size[v0 as usize], mesh.size[v1 as usize]);
+        if !is_too_short(mesh.pos[v0 as usize], mesh.pos[v1 as usize], s0, s1) {
             continue;
         }
         let mut remove0 = removable(mesh, h01);
@@ -31,7 +32,7 @@ pub fn collapse_short_edges(mesh: &mut HalfedgeMesh, limits: &Limits) {
             }
         }
         let h = if remove0 { h01 } else { h01 ^ 1 };
-        if keeps_lengths(mesh, h, limits) && keeps_normals(mesh, h) {
+        if keeps_lengths(mesh, h) && keeps_normals(mesh, h) {
             mesh.collapse(h);
         }
     }
@@ -61,12 +62,12 @@ fn removable(mesh: &HalfedgeMesh, h: u32) -> bool {
 }
 
 /// Whether moving the origin of `h` onto its target keeps all its edges within the upper limit.
-fn keeps_lengths(mesh: &HalfedgeMesh, h: u32, limits: &Limits) -> bool {
+fn keeps_lengths(mesh: &HalfedgeMesh, h: u32) -> bool {
     let (v0, v1) = (mesh.tail(h), mesh.head(h));
-    let p1 = mesh.pos[v1 as usize];
-    mesh.outgoing(v0)
-        .map(|g| mesh.head(g))
-        .all(|w| w == v1 || !limits.is_too_long(p1, mesh.pos[w as usize]))
+    let (p1, s1) = (mesh.pos[v1 as usize], mesh.size[v1 as usize]);
+    mesh.outgoing(v0).map(|g| mesh.head(g)).all(|w| {
+        w == v1 || !is_too_long(p1, mesh.pos[w as usize], s1, mesh.size[w as usize])
+    })
 }
 
 /// Whether moving the origin of `h` onto its target keeps every surviving face around the

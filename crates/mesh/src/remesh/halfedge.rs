@@ -33,6 +33,8 @@ pub struct HalfedgeMesh {
     /// Unit normal of the input surface where the vertex lies, the absolute reference of the
     /// fold guard (zero until set).
     pub reference_normal: Vec<DVec3>,
+    /// Target edge length at the vertex (the sizing field where it lies; zero until set).
+    pub size: Vec<f64>,
     to: Vec<u32>,
     next: Vec<u32>,
     prev: Vec<u32>,
@@ -63,6 +65,7 @@ impl HalfedgeMesh {
             vertex_locked: vec![false; n],
             vertex_frozen: vec![false; n],
             reference_normal: vec![DVec3::ZERO; n],
+            size: vec![0.0; n],
             to: Vec::new(),
             next: Vec::new(),
             prev: Vec::new(),
@@ -312,6 +315,7 @@ impl HalfedgeMesh {
         self.vertex_locked.push(false);
         self.vertex_frozen.push(false);
         self.reference_normal.push(DVec3::ZERO);
+        self.size.push(0.0);
         self.mark.push(0);
         (self.pos.len() - 1) as u32
     }

@@ -12,6 +12,7 @@ mod halfedge;
 mod overlap;
 mod project;
 mod relax;
+mod sizing;
 mod split;
 mod target;
 
@@ -33,6 +34,30 @@ pub struct RemeshOptions {
     pub iterations: usize,
     /// Edges whose dihedral angle exceeds this (degrees) are kept as sharp features.
     pub feature_angle_deg: f64,
+    /// Curvature-adapted edge lengths instead of a uniform L; `None`: uniform.
+    pub adaptive: Option<AdaptiveSizing>,
+}
+
+/// Curvature-adapted sizing (pmp-library's adaptive remeshing, Dunyach et al. 2013): the target
+/// length at a point is the chord of the input's largest curvature there that deviates by at
+/// most `max_error` from the surface, clamped to [`min_edge_length`, L], so that thin rounded
+/// rims keep their shape and volume at a coarse L.
+///
+/// [`min_edge_length`]: AdaptiveSizing::min_edge_length
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveSizing {
+    /// Largest deviation of an edge from the curved input (length units).
+    pub max_error: f64,
+    /// Shortest target edge length.
+    pub min_edge_length: f64,
+}
+
+impl AdaptiveSizing {
+    /// Sizing for an element size `l`: error l / 100 and edges down to l / 8 (a 0.3 % volume
+    /// loss on a plate with rims of radius l / 3, against 10.5 % uniform; remesh_thin.rs).
+    pub fn for_element_size(l: f64) -> Self {
+        Self { max_error: l / 100.0, min_edge_length: l / 8.0 }
+    }
 }
 
 impl Default for RemeshOptions {
@@ -41,6 +66,7 @@ impl Default for RemeshOptions {
             target_edge_length: None,
             iterations: 8,
             feature_angle_deg: 45.0,
+            adaptive: None,
         }
     }
 }
@@ -54,30 +80,15 @@ pub struct Remeshed {
     pub target_edge_length: f64,
 }
 
-/// Edge length limits 4/5 L and 4/3 L of Botsch and Kobbelt, as squared lengths.
-struct Limits {
-    low_squared: f64,
-    high_squared: f64,
+/// Whether the edge `a b` is longer than 4/3 of its ends' mean target length `(sa + sb) / 2`
+/// (the upper limit of Botsch and Kobbelt; pmp-library's adaptive rule).
+fn is_too_long(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
+    a.distance_squared(b) > (4.0 / 3.0 * (0.5 * (sa + sb))).powi(2)
 }
 
-impl Limits {
-    /// The limits for target length `l`.
-    fn new(l: f64) -> Self {
-        Self {
-            low_squared: (0.8 * l).powi(2),
-            high_squared: (4.0 / 3.0 * l).powi(2),
-        }
-    }
-
-    /// Whether the edge `a b` is longer than 4/3 L.
-    fn is_too_long(&self, a: DVec3, b: DVec3) -> bool {
-        a.distance_squared(b) > self.high_squared
-    }
-
-    /// Whether the edge `a b` is shorter than 4/5 L.
-    fn is_too_short(&self, a: DVec3, b: DVec3) -> bool {
-        a.distance_squared(b) < self.low_squared
-    }
+/// Whether the edge `a b` is shorter than 4/5 of its ends' mean target length.
+fn is_too_short(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
+    a.distance_squared(b) < (0.8 * (0.5 * (sa + sb))).powi(2)
 }
 
 /// Isotropic remeshing of a manifold (closed or open) triangle mesh towards edge length L
@@ -123,19 +134,34 @@ pub fn isotropic_remesh_with_progress(
     };
     work.reference_normal = vertex_normals(mesh);
     let (lines, line_normals) = features::mark_features(&mut work, options.feature_angle_deg);
+    let sizing = options.adaptive.map(|a| {
+        let kappa = sizing::max_curvature(&work);
+        let chords: Vec<f64> = kappa
+            .iter()
+            .map(|&k| sizing::chord_length(k, a.max_error, a.min_edge_length.min(l), l))
+            .collect();
+        let vertex = sizing::graded(&work, &chords, sizing::GRADING);
+        project::SizingField {
+            vertex,
+            triangles: mesh.triangles.clone(),
+            segments: lines.triangles.clone(),
+        }
+    });
+    work.size = sizing.as_ref().map_or_else(|| vec![l; work.n_vertices()], |f| f.vertex.clone());
     let projector = project::Projector::new(
         surface,
         face_normals(mesh),
         TriangleBvh::new(&lines),
         line_normals,
+        l,
+        sizing,
     );
-    let limits = Limits::new(l);
     progress.begin("remesh", Some(options.iterations as u64));
     let mut guard = crossing::CrossingGuard::new(&work, l);
     for _ in 0..options.iterations {
         let kept = guard.run_round(&mut work, |work| {
-            split::split_long_edges(work, &limits, &projector);
-            collapse::collapse_short_edges(work, &limits);
+            split::split_long_edges(work, &projector);
+            collapse::collapse_short_edges(work);
             flip::flip_edges(work);
             relax::tangential_relaxation(work, &projector);
         });

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use super::guard::{move_keeps_faces, revert_turned_faces};
 use super::halfedge::HalfedgeMesh;
-use super::project::Projector;
+use super::project::{Projection, Projector};
 
 /// Relaxation steps per remeshing iteration before projecting back (as pmp-library).
 const STEPS: usize = 5;
@@ -14,24 +14,30 @@ const STEPS: usize = 5;
 /// its tangent plane (feature vertices: towards the midpoint of their two feature neighbours
 /// along the feature line), `STEPS` Jacobi steps, then project the result back onto the surface
 /// or the feature line (Botsch and Kobbelt 2004). The projected position replaces the start
-/// position only where that turns no face over, so every vertex stays on the input.
+/// position only where that turns no face over, so every vertex stays on the input; a vertex
+/// that moves takes the target length of its new place.
 pub fn tangential_relaxation(mesh: &mut HalfedgeMesh, projector: &Projector) {
     let start = mesh.pos.clone();
     for _ in 0..STEPS {
         move_guarded(mesh, |m, v| (relaxed(m, v), m.reference_normal[v as usize]));
     }
-    let targets: Vec<(DVec3, DVec3)> = (0..mesh.n_vertices())
+    let targets: Vec<Projection> = (0..mesh.n_vertices())
         .into_par_iter()
         .map(|v| {
             if mesh.is_live_vertex(v as u32) && mesh.is_movable(v as u32) {
                 projector.project(mesh.pos[v], mesh.vertex_feature[v], mesh.reference_normal[v])
             } else {
-                (mesh.pos[v], mesh.reference_normal[v])
+                Projection { point: mesh.pos[v], normal: mesh.reference_normal[v], size: mesh.size[v] }
             }
         })
         .collect();
     mesh.pos = start;
-    move_guarded(mesh, |_, v| targets[v as usize]);
+    move_guarded(mesh, |_, v| (targets[v as usize].point, targets[v as usize].normal));
+    for (v, target) in targets.iter().enumerate() {
+        if mesh.pos[v] == target.point {
+            mesh.size[v] = target.size;
+        }
+    }
 }
 
 /// Move every live unlocked vertex to the position (and reference normal) given by `target`, all
