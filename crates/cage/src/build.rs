@@ -44,7 +44,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::extract_curves;
 use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
-use crate::slab::{mid_surface, SlabOptions};
+use crate::slab::{mid_surface, split_rims_at_faces, untangle, SlabOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
@@ -256,8 +256,10 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     let Some(mid) = mid_surface(surface, &options.slab) else {
         return Ok(None);
     };
-    let segmentation = segment_sheets(&mid, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
-    let curves = extract_curves(&mid, &segmentation, options.junction_reach);
+    let segmentation = segment_sheets(&mid.sheet, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
+    let mut curves = extract_curves(&mid.sheet, &segmentation, options.junction_reach);
+    split_rims_at_faces(&mut curves, &segmentation, &mid);
+    let (normal, mid) = (mid.normal, mid.sheet);
     // The automatic size is the face budget itself (a slab has no tube strips to leave room for).
     let sized = match options.size {
         CageSize::Auto => CageOptions { size: CageSize::Faces(auto_budget(options, surface)), ..options.clone() },
@@ -268,6 +270,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
         return Ok(None);
     }
     let (mut mesh, mut groups) = (path.mesh, path.groups);
+    untangle(&mut mesh, normal);
     remove_doublets(&mut mesh, &mut groups);
     let mut cage = map_radii(mesh, groups, &mid, &options.radius)?;
     let hint = RimHint { rectangular: true, reach: options.slab_rim_reach };

@@ -9,11 +9,16 @@
 //! in-plane stiffness, which does not depend on how the material is spread across the slab), so
 //! dilation along the sheet normal makes the equivalent slab, symmetric about the mid-plane.
 
+use std::collections::BTreeMap;
+
 use glam::DVec3;
 use medialcad_medial::MedialMesh;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::union_find::UnionFind;
-use medialcad_mesh::TriMesh;
+use medialcad_mesh::{PolyMesh, TriMesh};
+
+use crate::curves::{Curves, Piece, PieceKind};
+use crate::sheets::Segmentation;
 
 /// Tolerances of [`mid_surface`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -31,22 +36,40 @@ pub struct SlabOptions {
     /// Rays with less material than this fraction of the median are left out (flaps of a few
     /// voxels' skin, which would make a paper-thin solid).
     pub min_radius: f64,
+    /// Grid nodes closer than this fraction of the slab's thickness to a bounding-box face take
+    /// the most material of the rays between them and that depth: a member ending at the face meets it with its whole section
+    /// instead of the proposal's rounded-off voxel corners (a density isosurface touches the
+    /// face only where it is full, half a voxel short of the member's sides).
+    pub face_depth: f64,
 }
 
 impl Default for SlabOptions {
     fn default() -> Self {
-        Self { max_aspect: 0.25, min_single_interval: 0.6, spacing: 0.5, min_island: 0.01, min_radius: 0.25 }
+        Self { max_aspect: 0.25, min_single_interval: 0.6, spacing: 0.5, min_island: 0.01, min_radius: 0.25, face_depth: 0.25 }
     }
+}
+
+/// A slab's mid-surface sheet and the faces of its bounding box across the sheet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MidSurface {
+    pub sheet: MedialMesh,
+    /// The four bounding-box faces normal to the sheet's plane, as (axis, coordinate).
+    pub faces: Vec<(usize, f64)>,
+    /// The grid's outermost rays lie this far inside those faces (see [`split_rims_at_faces`]).
+    pub face_gap: f64,
+    /// The slab's axis (the sheet's normal).
+    pub normal: DVec3,
 }
 
 /// The mid-surface sheet of the closed `surface` when it is a slab along a coordinate axis (see
 /// the module docs; of several axes the thinnest), else `None`: rays along the axis on a square
-/// grid over the bounding box, one ball per ray that crosses the surface (centre on the
-/// bounding box's mid-plane, radius half the material length), two triangles per grid cell
-/// whose four rays all cross; rays with little material, cells touching others at a corner
-/// only and small islands are dropped (see [`SlabOptions`]). No touching samples are kept (the
-/// cage stage does not need them for a sheet).
-pub fn mid_surface(surface: &TriMesh, options: &SlabOptions) -> Option<MedialMesh> {
+/// grid over the bounding box (its first and last lines a small gap inside the box faces, so
+/// the sheet reaches every face the proposal touches), one ball per ray that crosses the
+/// surface (centre on the bounding box's mid-plane, radius half the material length), two
+/// triangles per grid cell whose four rays all cross; rays with little material, cells touching
+/// others at a corner only and small islands are dropped (see [`SlabOptions`]). No touching
+/// samples are kept (the cage stage does not need them for a sheet).
+pub fn mid_surface(surface: &TriMesh, options: &SlabOptions) -> Option<MidSurface> {
     let (lo, hi) = surface.bbox()?;
     let extent = hi - lo;
     let h = options.spacing * surface.mean_edge_length();
@@ -110,24 +133,48 @@ fn drop_islands(cell: &mut [bool], cj: usize, min_fraction: f64) {
     }
 }
 
+/// Grid lines from `lo + shift` at spacing `h` and a last one at `hi - shift` (a regular line
+/// closer to it than `h / 2` is left out), so both box faces have a line `shift` inside them.
+fn grid_lines(lo: f64, hi: f64, h: f64, shift: f64) -> Vec<f64> {
+    let last = hi - shift;
+    let mut lines: Vec<f64> = (0..).map(|a| lo + shift + a as f64 * h).take_while(|&x| x < last - 0.5 * h).collect();
+    lines.push(last);
+    lines
+}
+
+/// Per grid line, the lines whose material a node on it takes ([`SlabOptions::face_depth`]):
+/// itself, and within `depth` of a box face every line from it to that depth.
+fn deep_lines(lines: &[f64], lo: f64, hi: f64, depth: f64) -> Vec<std::ops::RangeInclusive<usize>> {
+    lines
+        .iter()
+        .enumerate()
+        .map(|(a, &x)| {
+            let target = if hi - lo > 2.0 * depth { x.clamp(lo + depth, hi - depth) } else { x };
+            let (from, to) = (x.min(target), x.max(target));
+            let first = lines.partition_point(|&y| y < from).min(a);
+            let last = (lines.partition_point(|&y| y <= to).max(1) - 1).max(a);
+            first..=last
+        })
+        .collect()
+}
+
 /// [`mid_surface`] along axis `axes[2]` with the grid over `axes[0]`, `axes[1]`.
-fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64, options: &SlabOptions) -> Option<MedialMesh> {
+fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64, options: &SlabOptions) -> Option<MidSurface> {
     let [i, j, k] = axes;
     let axis = DVec3::AXES[k];
     // Grid nodes are shifted off the voxel planes so rays miss edges and vertices.
     let shift = 0.1234567 * h;
-    let (ni, nj) = (((hi[i] - lo[i]) / h).ceil() as usize + 1, ((hi[j] - lo[j]) / h).ceil() as usize + 1);
+    let (xs, ys) = (grid_lines(lo[i], hi[i], h, shift), grid_lines(lo[j], hi[j], h, shift));
+    let (ni, nj) = (xs.len(), ys.len());
     let start = lo[k] - 1.0 - (hi[k] - lo[k]);
     let mid = 0.5 * (lo[k] + hi[k]);
-    let mut node = vec![u32::MAX; ni * nj];
-    let (mut centres, mut radii) = (Vec::new(), Vec::new());
+    // Material length per grid node (None: no hit, or an odd count of crossings).
+    let mut material: Vec<Option<f64>> = vec![None; ni * nj];
     let (mut hit_rays, mut single) = (0usize, 0usize);
     for a in 0..ni {
         for b in 0..nj {
             let mut origin = DVec3::ZERO;
-            origin[i] = lo[i] + a as f64 * h + shift;
-            origin[j] = lo[j] + b as f64 * h + shift;
-            origin[k] = start;
+            (origin[i], origin[j], origin[k]) = (xs[a], ys[b], start);
             let mut ts: Vec<f64> = bvh.ray_hits(origin, axis).into_iter().map(|hit| hit.t).collect();
             ts.dedup_by(|x, y| (*x - *y).abs() <= 1e-9 * h);
             if ts.is_empty() {
@@ -138,10 +185,23 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
                 continue;
             }
             single += usize::from(ts.len() == 2);
-            let material: f64 = ts.chunks(2).map(|p| p[1] - p[0]).sum();
-            node[a * nj + b] = centres.len() as u32;
-            centres.push(origin + (mid - start) * axis);
-            radii.push(0.5 * material);
+            material[a * nj + b] = Some(ts.chunks(2).map(|p| p[1] - p[0]).sum());
+        }
+    }
+    let depth = options.face_depth * (hi[k] - lo[k]);
+    let (deep_i, deep_j) = (deep_lines(&xs, lo[i], hi[i], depth), deep_lines(&ys, lo[j], hi[j], depth));
+    let mut node = vec![u32::MAX; ni * nj];
+    let (mut centres, mut radii) = (Vec::new(), Vec::new());
+    for a in 0..ni {
+        for b in 0..nj {
+            let deepest = deep_i[a].clone().flat_map(|x| deep_j[b].clone().map(move |y| x * nj + y)).filter_map(|n| material[n]).reduce(f64::max);
+            if let Some(m) = deepest {
+                let mut centre = DVec3::ZERO;
+                (centre[i], centre[j], centre[k]) = (xs[a], ys[b], mid);
+                node[a * nj + b] = centres.len() as u32;
+                centres.push(centre);
+                radii.push(0.5 * m);
+            }
         }
     }
     if hit_rays == 0 || (single as f64) < options.min_single_interval * hit_rays as f64 {
@@ -174,7 +234,175 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
     }
     let edges = medialcad_medial::types::edges_with_isolated(&faces, &[]);
     let touching = vec![Vec::new(); centres.len()];
-    Some(MedialMesh { centres, radii, edges, faces, touching })
+    let sheet = MedialMesh { centres, radii, edges, faces, touching };
+    let box_faces = vec![(i, lo[i]), (i, hi[i]), (j, lo[j]), (j, hi[j])];
+    Some(MidSurface { sheet, faces: box_faces, face_gap: shift, normal: axis })
+}
+
+/// A run along a box face is kept straight when it is at least this many of its sheet's mean
+/// radii long (shorter ones are grazing contacts, whose coarse edge would be tiny).
+const MIN_FACE_RUN: f64 = 0.5;
+/// The holding nodes of a face run lie this many mean radii (at most a quarter of the run)
+/// inside its ends.
+const HOLD: f64 = 0.25;
+/// A face run shorter than this fraction of another it meets at a box edge is a grazing
+/// contact there (a member passing within the face depth of a box face).
+const GRAZING: f64 = 0.25;
+
+/// The runs of a closed loop's `points` along a box face of `mid` (points within twice the face
+/// gap), at least `min_length` long: first point, point count and length of each.
+fn face_runs(points: &[DVec3], mid: &MidSurface, min_length: f64) -> Vec<(usize, usize, f64)> {
+    let n = points.len();
+    let mut runs = Vec::new();
+    for &(axis, at) in &mid.faces {
+        let on: Vec<bool> = points.iter().map(|p| (p[axis] - at).abs() <= 2.0 * mid.face_gap).collect();
+        if on.iter().all(|&o| o) {
+            continue;
+        }
+        for start in (0..n).filter(|&s| on[s] && !on[(s + n - 1) % n]) {
+            let len = (0..n).take_while(|&d| on[(start + d) % n]).count();
+            let length: f64 = (0..len - 1).map(|d| points[(start + d) % n].distance(points[(start + d + 1) % n])).sum();
+            if len >= 2 && length >= min_length {
+                runs.push((start, len, length));
+            }
+        }
+    }
+    runs
+}
+
+/// The place `s` along the loop from point `start`: segment (from its first point) and the
+/// fraction along it.
+fn place_at(points: &[DVec3], start: usize, mut s: f64) -> (usize, f64) {
+    let n = points.len();
+    let mut i = start;
+    loop {
+        let l = points[i].distance(points[(i + 1) % n]);
+        if s < l {
+            return (i, s / l);
+        }
+        s -= l;
+        i = (i + 1) % n;
+        if i == start {
+            return (i, 0.0);
+        }
+    }
+}
+
+/// Cuts every closed rim of `curves` at the ends of its runs along a box face of `mid` (see
+/// [`face_runs`]; at least [`MIN_FACE_RUN`] radii long) and at holding nodes [`HOLD`] radii
+/// inside those ends (at a box edge, where two runs meet, only against a grazing run), so that each run becomes open rim pieces between nodes. The cage then
+/// keeps a straight boundary along the face over the whole contact (its fairing moves no node),
+/// where one rounded-off vertex would join the part to a clamped wall or a loaded face through
+/// a neck (issue 6); the short end pieces are holding edges (the limit surface of a control
+/// net lying on a plane is flat only one ring inside it), so the solid lies flat on the face up
+/// to near the contact's ends.
+pub(crate) fn split_rims_at_faces(curves: &mut Curves, segmentation: &Segmentation, mid: &MidSurface) {
+    for (s, lp) in curves.loops.iter_mut().enumerate().flat_map(|(s, loops)| loops.iter_mut().map(move |lp| (s, lp))) {
+        let radius = segmentation.sheets[s].mean_radius;
+        let [piece] = &lp[..] else { continue };
+        if piece.kind != PieceKind::Rim || !piece.closed() {
+            continue;
+        }
+        let points = &piece.points;
+        let n = points.len();
+        // Cut places (segment, fraction): run ends and their holding nodes.
+        let runs = face_runs(points, mid, MIN_FACE_RUN * radius);
+        let ends: Vec<usize> = runs.iter().flat_map(|&(start, len, _)| [start, (start + len - 1) % n]).collect();
+        let mut places: Vec<(usize, f64)> = ends.iter().map(|&e| (e, 0.0)).collect();
+        for &(start, len, length) in &runs {
+            let hold = (HOLD * radius).min(0.25 * length);
+            // Where two runs meet (a box edge) the outline turns and holding nodes fold the
+            // unbounded rims round the corner: a run is held there only against a grazing run
+            // (shorter than [`GRAZING`] of its length).
+            let held = |e: usize| runs.iter().all(|&(s, l, other)| s == start || (s != e && (s + l - 1) % n != e) || other < GRAZING * length);
+            if held(start) {
+                places.push(place_at(points, start, hold));
+            }
+            if held((start + len - 1) % n) {
+                places.push(place_at(points, start, length - hold));
+            }
+        }
+        places.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        places.dedup();
+        if places.len() < 2 {
+            continue;
+        }
+        // The loop with the cut places inserted, and where they are in it.
+        let mut looped: Vec<DVec3> = Vec::with_capacity(n + places.len());
+        let mut cuts: Vec<usize> = Vec::new();
+        let mut next = places.iter().peekable();
+        for (i, &p) in points.iter().enumerate() {
+            looped.push(p);
+            while let Some(&&(seg, t)) = next.peek().filter(|(seg, _)| *seg == i) {
+                if t > 0.0 {
+                    looped.push(p.lerp(points[(seg + 1) % n], t));
+                }
+                cuts.push(looped.len() - 1);
+                next.next();
+            }
+        }
+        let (n, m) = (looped.len(), cuts.len());
+        let first_node = curves.nodes.len() as u32;
+        curves.nodes.extend(cuts.iter().map(|&c| looped[c]));
+        *lp = (0..m)
+            .map(|c| {
+                let (a, b) = (cuts[c], cuts[(c + 1) % m]);
+                let span = if b > a { b - a } else { b + n - a };
+                Piece {
+                    kind: PieceKind::Rim,
+                    points: (0..=span).map(|d| looped[(a + d) % n]).collect(),
+                    ends: Some([first_node + c as u32, first_node + ((c + 1) % m) as u32]),
+                }
+            })
+            .collect();
+    }
+}
+
+/// Untangling passes of [`untangle`].
+const UNTANGLE_PASSES: usize = 20;
+
+/// Moves the interior vertices of quads that are turned over in the sheet's plane (normal
+/// `normal`; against the orientation of most faces) to the mean of their edge neighbours
+/// (Laplacian untangling), until none is left or [`UNTANGLE_PASSES`]. The quad mesher makes a
+/// triangle's centre its quads' common vertex, which lies outside the outline when a long
+/// coarse edge spans a concave stretch of it next to a short one (a face run's holding edge).
+pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
+    let mut edges: BTreeMap<[u32; 2], usize> = BTreeMap::new();
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
+    for face in &mesh.faces {
+        for k in 0..face.len() {
+            let (a, b) = (face[k], face[(k + 1) % face.len()]);
+            *edges.entry([a.min(b), a.max(b)]).or_default() += 1;
+            neighbours[a as usize].push(b);
+            neighbours[b as usize].push(a);
+        }
+    }
+    let mut boundary = vec![false; mesh.positions.len()];
+    for (e, _) in edges.iter().filter(|(_, &n)| n == 1) {
+        e.iter().for_each(|&v| boundary[v as usize] = true);
+    }
+    for list in &mut neighbours {
+        list.sort_unstable();
+        list.dedup();
+    }
+    for _ in 0..UNTANGLE_PASSES {
+        let area = |face: &Vec<u32>| {
+            let p: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
+            (0..p.len()).map(|k| p[k].cross(p[(k + 1) % p.len()])).sum::<DVec3>().dot(normal)
+        };
+        let areas: Vec<f64> = mesh.faces.iter().map(area).collect();
+        let sign = areas.iter().sum::<f64>().signum();
+        let mut moved: Vec<u32> = mesh.faces.iter().zip(&areas).filter(|(_, &a)| a * sign <= 0.0).flat_map(|(f, _)| f.iter().copied()).filter(|&v| !boundary[v as usize]).collect();
+        if moved.is_empty() {
+            return;
+        }
+        moved.sort_unstable();
+        moved.dedup();
+        for v in moved {
+            let n = &neighbours[v as usize];
+            mesh.positions[v as usize] = n.iter().map(|&u| mesh.positions[u as usize]).sum::<DVec3>() / n.len() as f64;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -197,17 +425,20 @@ mod tests {
     fn a_tapered_slab_has_its_mid_surface_and_half_thickness() {
         let slab = box_mesh(DVec3::new(40.0, 3.0, 20.0), 1.0);
         assert!(slab.signed_volume() > 0.0);
-        let sheet = mid_surface(&slab, &SlabOptions { spacing: 0.01, ..SlabOptions::default() }).expect("a slab");
+        let sheet = mid_surface(&slab, &SlabOptions { spacing: 0.01, ..SlabOptions::default() }).expect("a slab").sheet;
+        // Within the face depth of x = 0 (a quarter of the 4 mm extent along y) a node takes the
+        // thickest ray up to that depth, one grid spacing (about 0.2) at most short of it.
+        let depth = 0.25 * 4.0;
         for (c, r) in sheet.centres.iter().zip(&sheet.radii) {
-            let top = 3.0 + c.x / 40.0;
-            assert!((c.y - 2.0).abs() < 1e-9 && (r - 0.5 * top).abs() < 1e-9, "{c} {r}");
+            let (top, tolerance) = if c.x < depth { (3.0 + depth / 40.0, 0.2 / 40.0) } else { (3.0 + c.x / 40.0, 1e-9) };
+            assert!((c.y - 2.0).abs() < 1e-9 && (r - 0.5 * top).abs() <= tolerance, "{c} {r}");
         }
         let area: f64 = sheet.faces.iter().map(|f| {
             let [a, b, c] = f.map(|v| sheet.centres[v as usize]);
             0.5 * (b - a).cross(c - a).length()
         }).sum();
-        // The grid covers the silhouette up to one spacing from its edges.
-        assert!(area < 800.0 * 1.001 && area > 800.0 * 0.95, "{area}");
+        // The grid covers the silhouette up to a small gap inside its edges.
+        assert!(area < 800.0 && area > 800.0 * 0.995, "{area}");
     }
 
     #[test]

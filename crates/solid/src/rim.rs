@@ -39,6 +39,8 @@ struct Profile {
     uses: Vec<Use>,
     /// The output vertices from `lo` to `hi`, ends included.
     chain: Vec<u32>,
+    /// The rim reaches a design-box face (its inner vertices are the profile points).
+    snapped: bool,
 }
 
 /// Rim geometry per cage vertex: the settings there and the effective radius.
@@ -88,6 +90,7 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
                         outward: DVec3::ZERO,
                         uses: Vec::new(),
                         chain: Vec::new(),
+                        snapped: false,
                     });
                     profiles.len() - 1
                 });
@@ -103,7 +106,7 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
         }
     }
     for profile in &mut profiles {
-        profile.chain = profile_vertices(cx, profile, out)?;
+        (profile.chain, profile.snapped) = profile_vertices(cx, profile, out)?;
     }
     let s = cx.segments as usize;
     let oriented = |(id, forward): (usize, bool)| {
@@ -117,11 +120,12 @@ pub(crate) fn add_rims(cx: &RimContext, out: &mut Builder) -> Result<(), SolidEr
         .into_iter()
         .map(|(f, [start, end])| (f, oriented(start), oriented(end)))
         .collect();
-    // Outward direction and radius at the inner rim vertices of outline profiles.
+    // Outward direction and radius at the inner rim vertices of outline profiles (a snapped
+    // profile stays: its points lie on the box face, which interpolation would leave).
     let mut outline: BTreeMap<u32, (DVec3, f64)> = BTreeMap::new();
     for pr in profiles
         .iter()
-        .filter(|p| cx.local[p.vertex as usize].outline)
+        .filter(|p| cx.local[p.vertex as usize].outline && !p.snapped)
     {
         for &c in &pr.chain[1..pr.chain.len() - 1] {
             outline.insert(
@@ -220,12 +224,13 @@ fn outward_direction(profile: &Profile, out: &Builder) -> Result<DVec3, SolidErr
     Ok(o.normalize())
 }
 
-/// Create the inner vertices of a profile and return its whole chain from `lo` to `hi`.
+/// Create the inner vertices of a profile and return its whole chain from `lo` to `hi`, and
+/// whether it was snapped to a design-box face.
 fn profile_vertices(
     cx: &RimContext,
     profile: &Profile,
     out: &mut Builder,
-) -> Result<Vec<u32>, SolidError> {
+) -> Result<(Vec<u32>, bool), SolidError> {
     let v = profile.vertex as usize;
     let o = outward_direction(profile, out)?;
     let (top, bottom) = (
@@ -271,7 +276,7 @@ fn profile_vertices(
         chain.push(out.vertex(p, profile.vertex));
     }
     chain.push(profile.hi);
-    Ok(chain)
+    Ok((chain, snapped))
 }
 
 /// Control points P₁..P_{m} between fixed ends P₀ = `first` and P_{m+1} = `last` whose uniform
