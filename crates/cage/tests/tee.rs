@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 use medialcad_cage::topology::polygon_edge_faces;
-use medialcad_cage::{build_cage, cage_stats, CageOptions};
+use medialcad_cage::{build_cage, cage_stats, CageOptions, CageSize};
 use medialcad_medial::{medial_axis, MedialOptions};
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::progress::NoProgress;
@@ -42,12 +42,38 @@ fn tee() -> TriMesh {
     TriMesh::new(positions, triangles)
 }
 
-#[test]
-fn bar_strip_shares_an_edge_with_the_plate_sheet() {
+/// The remeshed T and its medial surface.
+fn tee_medial() -> (TriMesh, medialcad_medial::MedialMesh) {
     let (repaired, _) = check_and_repair(&tee(), &RepairOptions::default()).expect("repair");
     assert!((repaired.signed_volume() - (PLATE * PLATE * THICKNESS + 36.0 * (TOP - THICKNESS))).abs() < 1e-6, "the T is closed");
     let surface = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
     let medial = medial_axis(&surface, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    (surface, medial)
+}
+
+/// A small face budget counts the bar's strip and the bridge too: the whole cage fits it, still
+/// in one piece, still reaching from the plate's rims to the bar's top half.
+#[test]
+fn a_small_budget_holds_for_sheet_strip_and_bridges_together() {
+    let (surface, medial) = tee_medial();
+    let budget = 48;
+    let default = build_cage(&medial, &surface, &CageOptions::default(), &NoProgress).expect("cage");
+    assert!(default.mesh.faces.len() > budget, "the default cage ({} faces) fits the budget already", default.mesh.faces.len());
+    let options = CageOptions { size: CageSize::Faces(budget), ..CageOptions::default() };
+    let cage = build_cage(&medial, &surface, &options, &NoProgress).expect("cage");
+    let stats = cage_stats(&cage);
+    assert!(stats.faces <= budget, "{} faces for a budget of {budget}", stats.faces);
+    assert_eq!(stats.components, 1);
+    let p = &cage.mesh.positions;
+    let top = p.iter().map(|q| q.z).fold(f64::NEG_INFINITY, f64::max);
+    let reach = p.iter().map(|q| (q.x - 0.5 * PLATE).abs().max((q.y - 0.5 * PLATE).abs())).fold(0.0, f64::max);
+    assert!(top > 0.5 * (THICKNESS + TOP), "the cage stops at z = {top}, below the bar's upper half");
+    assert!(reach > 0.3 * PLATE, "the cage reaches {reach} from the plate's centre (plate half width {})", 0.5 * PLATE);
+}
+
+#[test]
+fn bar_strip_shares_an_edge_with_the_plate_sheet() {
+    let (surface, medial) = tee_medial();
     let cage = build_cage(&medial, &surface, &CageOptions::default(), &NoProgress).expect("cage");
     let stats = cage_stats(&cage);
     assert!(stats.non_quad_faces.is_empty(), "non-quads {:?}", stats.non_quad_faces);
