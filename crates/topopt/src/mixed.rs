@@ -130,7 +130,9 @@ impl MixedCholesky {
             }
             self.factorize_double(a)?;
         }
-        let Values::Double(values) = &self.values else { unreachable!("the f64 factor was just made") };
+        let Values::Double(values) = &self.values else {
+            return Err(TopoptError::Study("the f64 Cholesky factor is missing".into()));
+        };
         let n = a.n_rows;
         let mut block: Vec<f64> = (0..n * k).map(|idx| b[(idx % n) * k + idx / n]).collect();
         let mut scratch = scratch::<f64>(&self.symbolic, k)?;
