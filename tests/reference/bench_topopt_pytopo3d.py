@@ -10,8 +10,9 @@ runs; the load average before each run is recorded. Writes reports/bench_topopt.
 
 pytopo3d runs with its defaults on the same grid (its own filter, which misses neighbours, so it
 stops after fewer iterations: compare the time per iteration); medialcad runs
-studies/cantilever_top3d.toml (top3d's filter, OC, direct solver: nested-dissection Cholesky,
-refactorized every iteration). The 1M-element row's peak memory is the largest resident set of
+studies/cantilever_top3d.toml (top3d's filter, OC, direct solver: nested-dissection Cholesky
+in f32 refined by CG to the f64 residual target, refactorized every iteration, the nodes of
+void elements left out). The 1M-element row's peak memory is the largest resident set of
 the child processes (getrusage), i.e. that run's.
 """
 
@@ -107,8 +108,9 @@ def main():
             })
         speedup = rows[1]["per_iteration_s"] / rows[0]["per_iteration_s"]
         rows[0]["notes"] = (
-            f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x); nested-dissection Cholesky "
-            "refactorized per iteration (symbolic analysis once); wall time including start-up and output"
+            f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x); nested-dissection Cholesky in f32 "
+            "refined by CG to residual 1e-8, refactorized per iteration, void nodes left out (symbolic analysis "
+            "per rebuild); wall time including start-up and output"
         )
         rows[1]["notes"] = "stock filter (misses neighbours), scipy/pypardiso direct solve"
         big = tmp / "big.toml"
