@@ -181,7 +181,7 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
                 continue;
             }
             hit_rays += 1;
-            if ts.len() % 2 != 0 {
+            if !ts.len().is_multiple_of(2) {
                 continue;
             }
             single += usize::from(ts.len() == 2);

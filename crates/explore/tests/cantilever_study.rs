@@ -65,7 +65,7 @@ fn a_slab_study_is_reconstructed_inside_its_box_with_its_group_rim_options() {
 }
 
 #[test]
-#[ignore = "long (about 5 minutes, not CI time), and issue 6 acceptance not met yet: the solid is inside the box now (0 % outside) but the k ratio is 1.05-1.06, as the coarse cage rounds the chord ends at the wall (one corner vertex where the proposal ends flat on the support face), which stop 0.5 mm short of x = 0"]
+#[ignore = "long (about 7 minutes at load 5-7, not CI time), and issue 6 acceptance not met yet: the chord ends now lie flat on the wall and the reconstruction's k ratio is 1.005 (was 1.060), but the evaluation FE (tet4 at 1.5 mm) ranks designs unlike the table's Tet10 at 1 mm, so the optimized design scores 1.015 there"]
 fn cantilever_study_optimized_k_ratio_at_most_one_inside_the_box() {
     let study = load_study(&repo().join("studies/cantilever.toml")).expect("study");
     let out = repo().join("target/study-tests/cantilever");
