@@ -53,10 +53,11 @@ pub struct AdaptiveSizing {
 }
 
 impl AdaptiveSizing {
-    /// Sizing for an element size `l`: error l / 100 and edges down to l / 8 (a 0.3 % volume
-    /// loss on a plate with rims of radius l / 3, against 10.5 % uniform; remesh_thin.rs).
+    /// Sizing for an element size `l`: error l / 50 and edges down to l / 8 (the cantilever
+    /// reconstruction at l = 1.5 loses 0.8 % of its volume, against 10.9 % uniform, but its
+    /// quality tet mesh at l has 9 times the tets: 325k against 35k).
     pub fn for_element_size(l: f64) -> Self {
-        Self { max_error: l / 100.0, min_edge_length: l / 8.0 }
+        Self { max_error: l / 50.0, min_edge_length: l / 8.0 }
     }
 }
 
