@@ -149,6 +149,41 @@ pub fn boundary_regions(space: &TriMesh) -> Vec<Region> {
         .collect()
 }
 
+/// Vertices closer than this fraction of the diagonal to the fitted plane of a planar region
+/// are moved onto it by [`flatten_planes`].
+const FLATTEN_TOLERANCE: f64 = 1e-6;
+
+/// The surface with its planar regions made exactly planar: the facets of each plane (grown as
+/// in [`boundary_regions`]) get its least-squares plane, and every vertex within
+/// [`FLATTEN_TOLERANCE`] of the diagonal of the planes of its faces is moved onto them (onto
+/// their line or corner where two or three planes meet, [`crate::union::offset_surface`]'s
+/// vertex solve). An STL's planar faces are flat only to float precision (facet planes 1e-8 to
+/// 6e-8 mm apart on the GE design space), which makes near-coplanar Boolean results ambiguous.
+pub fn flatten_planes(space: &TriMesh) -> TriMesh {
+    let normals = face_normals(space);
+    let neighbours = face_neighbours(&space.triangles);
+    let flat = FLAT_ANGLE_DEG.to_radians().cos();
+    let tolerance = FLATTEN_TOLERANCE * space.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+    let mut planes_of: Vec<Vec<(DVec3, f64)>> = vec![Vec::new(); space.positions.len()];
+    for faces in grow(&neighbours, None, |a, b| normals[a].dot(normals[b]) >= flat) {
+        let weighted: DVec3 = faces.iter().map(|&f| space.face_normal_scaled(f)).sum();
+        let area = 0.5 * weighted.length();
+        let Some(normal) = weighted.try_normalize() else { continue };
+        let point = faces.iter().map(|&f| 0.5 * space.face_normal_scaled(f).length() * centroid(space, f)).sum::<DVec3>() / area;
+        let mut vertices: Vec<u32> = faces.iter().flat_map(|&f| space.triangles[f]).collect();
+        vertices.sort_unstable();
+        vertices.dedup();
+        for v in vertices {
+            let d = (point - space.positions[v as usize]).dot(normal);
+            if d.abs() <= tolerance {
+                planes_of[v as usize].push((normal, d));
+            }
+        }
+    }
+    let positions = space.positions.iter().zip(&planes_of).map(|(&p, planes)| p + crate::union::plane_offset(planes, tolerance)).collect();
+    TriMesh::new(positions, space.triangles.clone())
+}
+
 fn kind(r: &Region) -> usize {
     match r.surface {
         Surface::Planar { .. } => 0,

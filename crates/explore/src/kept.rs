@@ -42,6 +42,8 @@ pub struct RegionCoverage {
     pub kept: bool,
     /// Volume of the kept body (0 when not kept).
     pub body_volume: f64,
+    /// The given body the kept body lies inside, if any: then it is listed but not joined.
+    pub inside: Option<String>,
 }
 
 /// At most this many footprint cells are probed for the local thickness.
@@ -85,6 +87,7 @@ pub fn kept_regions(regions: &[Region], proposal: &TriMesh, options: &KeptOption
             covered_fraction: fraction,
             kept: false,
             body_volume: 0.0,
+            inside: None,
         };
         if fraction >= options.min_fraction {
             let footprint = chart.clean(&covered, &mask);

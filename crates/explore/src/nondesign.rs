@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 use medialcad_mesh::check::RepairOptions;
+use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
@@ -223,7 +224,10 @@ pub struct NonDesign {
 }
 
 /// Given bodies and the automatically kept regions of the design space `space` (closed,
-/// outward) under `proposal`, with lengths defaulting to fractions of the FE element size.
+/// outward) under `proposal`, with lengths defaulting to fractions of the FE element size; a kept
+/// region whose body lies inside a given body is listed with it but not joined (a bolt bore
+/// inside a given boss ring adds nothing and would only put near-coincident faces into the
+/// union).
 pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, element_size: f64) -> Result<NonDesign, ExploreError> {
     let mut bodies = given_bodies(spec)?;
     let given = bodies.len();
@@ -244,9 +248,17 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
             crate::boundary::Surface::Cylindrical { .. } => false,
         };
         let candidates: Vec<_> = crate::boundary::boundary_regions(space).into_iter().filter(allowed).collect();
-        let (coverage, kept) = crate::kept::kept_regions(&candidates, proposal, &options);
+        let (mut coverage, kept) = crate::kept::kept_regions(&candidates, proposal, &options);
+        let trees: Vec<TriangleBvh> = bodies.iter().map(|(_, m)| TriangleBvh::new(m)).collect();
+        for (name, body) in kept {
+            // Inside or on a given body (winding number at least 1/4 at every vertex).
+            let host = trees.iter().position(|tree| body.positions.iter().all(|&p| tree.winding_number(p) >= 0.25));
+            match host {
+                Some(g) => coverage.iter_mut().filter(|c| c.name == name).for_each(|c| c.inside = Some(bodies[g].0.clone())),
+                None => bodies.push((name, body)),
+            }
+        }
         regions = coverage;
-        bodies.extend(kept);
     }
     Ok(NonDesign { regions, bodies, given })
 }
@@ -268,7 +280,11 @@ pub fn non_design_markdown(nd: &NonDesign) -> String {
             r.name,
             r.area,
             r.covered_fraction,
-            if r.kept { "yes" } else { "no" },
+            match (&r.inside, r.kept) {
+                (Some(g), _) => format!("inside {g}, not joined"),
+                (None, true) => "yes".into(),
+                (None, false) => "no".into(),
+            },
             r.body_volume
         ));
     }

@@ -47,8 +47,8 @@ pub struct PartReport {
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct UnionReport {
     pub part: PartReport,
-    /// Volume of the resolved part outside the design space, cut off before FE (0 without
-    /// clipping).
+    /// Volume of the part joined with the bodies outside the design space, cut off before FE (0
+    /// without clipping).
     pub clipped_volume: f64,
     /// Pieces of the (clipped) part joined with the bodies.
     pub pieces: usize,
@@ -97,8 +97,9 @@ pub struct FeSolid {
 }
 
 /// The solids a part is judged by: the part resolved ([`resolve_part`]) and joined with the
-/// bodies ([`union_all`]); for FE, the resolved part is first intersected with `clip` (the design
-/// space) when given, and the result is reduced to its largest piece. Every step is reported.
+/// bodies ([`union_all`]); for FE, the part and the bodies are clipped to `clip` (the design
+/// space) when given ([`clipped_union`]), and the result is reduced to its largest piece. Every
+/// step is reported.
 pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>) -> Result<FeSolid, ExploreError> {
     let (resolved, part_report) = resolve_part(name, part)?;
     let join = |mesh: &TriMesh| -> Result<TriMesh, ExploreError> {
@@ -111,9 +112,8 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
     let union = join(&resolved)?;
     let (joined, clipped_volume) = match clip {
         Some(space) => {
-            let inside = boolean(&[(name, &resolved), ("design space", space)], OpType::Intersect)?;
-            let clipped = part_report.volume - inside.signed_volume();
-            (join(&inside)?, clipped)
+            let inside = clipped_union(name, &resolved, bodies, space)?;
+            (inside.clone(), union.signed_volume() - inside.signed_volume())
         }
         None => (union.clone(), 0.0),
     };
@@ -130,6 +130,32 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
         self_intersections: self_intersections(&solid),
     };
     Ok(FeSolid { union, solid, report })
+}
+
+/// Bodies are moved out by this fraction of the diagonal (and up to twice it) before the clip.
+const OUTSET: f64 = 2e-4;
+/// Edges shorter than this fraction of the diagonal are collapsed around the clip.
+const SHORT_EDGE: f64 = 2e-4;
+
+/// The part joined with the bodies and clipped to `space` in one intersection, so that every face
+/// of the result on the design-space boundary is a design-space facet: each body (its short edges
+/// collapsed first) is moved out by [`offset_surface`] to between [`OUTSET`] and twice it of the
+/// diagonal, a different distance per body, so that no body face lies on, or on another body's
+/// face on, the design-space boundary, where near-coplanar faces (the facets of an STL's planar
+/// face are flat only to float precision) would leave crossing slivers; the result has its short
+/// edges collapsed ([`collapse_short_edges`]).
+fn clipped_union(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], space: &TriMesh) -> Result<TriMesh, ExploreError> {
+    let diagonal = space.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+    let n = bodies.len().max(1) as f64;
+    let moved: Vec<TriMesh> = bodies
+        .iter()
+        .enumerate()
+        .map(|(i, (_, body))| offset_surface(&collapse_short_edges(body, SHORT_EDGE * diagonal), OUTSET * diagonal * (1.0 + i as f64 / n)))
+        .collect();
+    let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, part)).chain(bodies.iter().zip(&moved).map(|((n, _), m)| (n.as_str(), m))).collect();
+    let joined = if bodies.is_empty() { part.clone() } else { union_all(&parts)? };
+    let inside = boolean(&[(name, &joined), ("design space", &crate::boundary::flatten_planes(space))], OpType::Intersect)?;
+    checked(name, &untangle(collapse_short_edges(&inside, SHORT_EDGE * diagonal)))
 }
 
 /// A closed part as one clean closed 2-manifold solid: unchanged (welded) when it is already
@@ -196,6 +222,178 @@ fn boolean(parts: &[(&str, &TriMesh)], op: OpType) -> Result<TriMesh, ExploreErr
         return Err(ExploreError::Input(format!("{what} failed: {:?}", result.status())));
     }
     checked(&what, &from_gl(&result.get_mesh_gl64(-1)))
+}
+
+/// The closed surface moved outward by `distance` along its normals, so that every planar face
+/// keeps its plane shifted by exactly `distance` (Blender Solidify's vertex offset: each vertex
+/// solves for the distinct planes of its faces, up to three, as in Solidify's complex mode). On a
+/// curved region the two most different face normals at a vertex are met, the others nearly.
+pub fn offset_surface(mesh: &TriMesh, distance: f64) -> TriMesh {
+    let normals = medialcad_mesh::geometry::face_normals(mesh);
+    let mut incident: Vec<Vec<(DVec3, f64)>> = vec![Vec::new(); mesh.positions.len()];
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        if normals[t] != DVec3::ZERO {
+            tri.iter().for_each(|&v| incident[v as usize].push((normals[t], distance)));
+        }
+    }
+    let positions = mesh.positions.iter().zip(&incident).map(|(&p, planes)| p + plane_offset(planes, 3.0 * distance.abs())).collect();
+    TriMesh::new(positions, mesh.triangles.clone())
+}
+
+/// Normals closer than this (1 - cos of about 1e-4 rad) belong to one plane.
+const SAME_PLANE: f64 = 5e-9;
+
+/// The smallest displacement `d` with `n . d = s` for the (up to three) most different of the
+/// planes `(n, s)` (unit normal, signed shift), at most `limit` long (fewer planes are met when
+/// three or two would need a longer one; none gives zero).
+pub(crate) fn plane_offset(planes: &[(DVec3, f64)], limit: f64) -> DVec3 {
+    let Some(&first) = planes.first() else { return DVec3::ZERO };
+    let mut chosen = vec![first];
+    let n0 = first.0;
+    if let Some(&second) = planes.iter().min_by(|a, b| a.0.dot(n0).total_cmp(&b.0.dot(n0))).filter(|p| 1.0 - p.0.dot(n0) > SAME_PLANE) {
+        chosen.push(second);
+        let across = n0.cross(second.0).normalize_or_zero();
+        if let Some(&third) = planes.iter().max_by(|a, b| a.0.dot(across).abs().total_cmp(&b.0.dot(across).abs())).filter(|p| p.0.dot(across).abs() > SAME_PLANE.sqrt()) {
+            chosen.push(third);
+        }
+    }
+    while !chosen.is_empty() {
+        // d = sum c_i n_i with G c = s (G the Gram matrix of the chosen normals).
+        let k = chosen.len();
+        let mut gram = glam::DMat3::IDENTITY;
+        let mut rhs = DVec3::ZERO;
+        for i in 0..k {
+            rhs[i] = chosen[i].1;
+            for j in 0..k {
+                gram.col_mut(j)[i] = chosen[i].0.dot(chosen[j].0);
+            }
+        }
+        if gram.determinant().abs() > 1e-12 {
+            let c = gram.inverse() * rhs;
+            let d: DVec3 = (0..k).map(|i| c[i] * chosen[i].0).sum();
+            if d.length() <= limit {
+                return d;
+            }
+        }
+        chosen.pop();
+    }
+    DVec3::ZERO
+}
+
+/// The closed manifold mesh with its edges shorter than `length` collapsed, shortest first, each
+/// to its midpoint (Hoppe et al. 1993, "Mesh optimization": an edge collapse is made only when it
+/// keeps the surface manifold, by the link condition, and turns no remaining face by more than
+/// 60 degrees), so that the needles and short-edged slivers a Boolean leaves are gone before the
+/// surface is remeshed; unused vertices are dropped.
+pub fn collapse_short_edges(mesh: &TriMesh, length: f64) -> TriMesh {
+    collapse_edges(mesh, |positions, [a, b]| positions[a as usize].distance(positions[b as usize]) < length)
+}
+
+/// [`collapse_short_edges`] for the edges `chosen` admits, passes repeated until none collapses.
+fn collapse_edges(mesh: &TriMesh, chosen: impl Fn(&[DVec3], [u32; 2]) -> bool) -> TriMesh {
+    let mut positions = mesh.positions.clone();
+    let mut triangles: Vec<Option<[u32; 3]>> = mesh.triangles.iter().copied().map(Some).collect();
+    let mut faces_of: Vec<Vec<usize>> = vec![Vec::new(); positions.len()];
+    for (f, t) in mesh.triangles.iter().enumerate() {
+        t.iter().for_each(|&v| faces_of[v as usize].push(f));
+    }
+    loop {
+        let mut short: Vec<(f64, u32, u32)> = medialcad_mesh::topology::unique_edges(&triangles.iter().flatten().copied().collect::<Vec<_>>())
+            .into_iter()
+            .filter(|&e| chosen(&positions, e))
+            .map(|[a, b]| (positions[a as usize].distance(positions[b as usize]), a, b))
+            .collect();
+        short.sort_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2).cmp(&(y.1, y.2))));
+        let mut changed = false;
+        for (_, a, b) in short {
+            if faces_of[a as usize].is_empty() || faces_of[b as usize].is_empty() || !chosen(&positions, [a, b]) {
+                continue;
+            }
+            if try_collapse(&mut positions, &mut triangles, &mut faces_of, a, b) {
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    compact(&TriMesh::new(positions, triangles.into_iter().flatten().collect()))
+}
+
+/// Rounds of [`untangle`].
+const UNTANGLE_ROUNDS: usize = 4;
+
+/// The mesh with the crossings [`self_intersections`] finds removed where it can: the shortest
+/// edge of every crossing triangle is collapsed ([`collapse_edges`]), for a few rounds (a crossing
+/// left by a Boolean is between slivers a collapse removes).
+fn untangle(mesh: TriMesh) -> TriMesh {
+    let mut mesh = mesh;
+    for _ in 0..UNTANGLE_ROUNDS {
+        let diagonal = mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+        let hits = intersecting_triangles(&mesh, 1e-10 * diagonal, RELATIVE_WELD_TOLERANCE * diagonal);
+        if hits.is_empty() {
+            break;
+        }
+        let mut edges: Vec<[u32; 2]> = hits
+            .iter()
+            .flat_map(|h| h.triangles)
+            .map(|f| {
+                let t = mesh.triangles[f as usize];
+                let e = (0..3).map(|k| [t[k], t[(k + 1) % 3]]).min_by(|x, y| {
+                    let len = |e: &[u32; 2]| mesh.positions[e[0] as usize].distance(mesh.positions[e[1] as usize]);
+                    len(x).total_cmp(&len(y))
+                });
+                let [a, b] = e.unwrap_or([t[0], t[1]]);
+                [a.min(b), a.max(b)]
+            })
+            .collect();
+        edges.sort_unstable();
+        edges.dedup();
+        mesh = collapse_edges(&mesh, |_, [a, b]| edges.binary_search(&[a.min(b), a.max(b)]).is_ok());
+    }
+    mesh
+}
+
+/// Collapses the edge `a b` into `a` at the midpoint when the link condition holds and no other
+/// face of `a` or `b` turns by more than 60 degrees or loses its area; whether it did.
+fn try_collapse(positions: &mut [DVec3], triangles: &mut [Option<[u32; 3]>], faces_of: &mut [Vec<usize>], a: u32, b: u32) -> bool {
+    let ring = |v: u32, faces_of: &[Vec<usize>], triangles: &[Option<[u32; 3]>]| -> Vec<u32> {
+        let mut r: Vec<u32> = faces_of[v as usize].iter().filter_map(|&f| triangles[f]).flatten().filter(|&w| w != v).collect();
+        r.sort_unstable();
+        r.dedup();
+        r
+    };
+    let shared: Vec<usize> = faces_of[a as usize].iter().copied().filter(|&f| triangles[f].is_some_and(|t| t.contains(&b))).collect();
+    let (ra, rb) = (ring(a, faces_of, triangles), ring(b, faces_of, triangles));
+    let common = ra.iter().filter(|v| rb.binary_search(v).is_ok()).count();
+    if shared.len() != 2 || common != 2 {
+        return false;
+    }
+    let mid = 0.5 * (positions[a as usize] + positions[b as usize]);
+    let moved: Vec<usize> = faces_of[a as usize].iter().chain(&faces_of[b as usize]).copied().filter(|f| !shared.contains(f)).collect();
+    let cos_limit = 0.5;
+    for &f in &moved {
+        let Some(t) = triangles[f] else { continue };
+        let before = t.map(|v| positions[v as usize]);
+        let after = t.map(|v| if v == a || v == b { mid } else { positions[v as usize] });
+        let (n0, n1) = ((before[1] - before[0]).cross(before[2] - before[0]), (after[1] - after[0]).cross(after[2] - after[0]));
+        if n1.length_squared() <= 1e-6 * n0.length_squared() || n0.normalize_or_zero().dot(n1.normalize_or_zero()) < cos_limit {
+            return false;
+        }
+    }
+    positions[a as usize] = mid;
+    for &f in &shared {
+        if let Some(t) = triangles[f].take() {
+            t.iter().for_each(|&v| faces_of[v as usize].retain(|&g| g != f));
+        }
+    }
+    for f in std::mem::take(&mut faces_of[b as usize]) {
+        if let Some(t) = triangles[f].as_mut() {
+            t.iter_mut().filter(|v| **v == b).for_each(|v| *v = a);
+            faces_of[a as usize].push(f);
+        }
+    }
+    true
 }
 
 /// One vertex-connected piece of a mesh: its faces and signed volume.

@@ -47,3 +47,63 @@ fn boxes_touching_at_a_corner_are_split_and_the_larger_kept() {
     assert!((fe.solid.signed_volume() - 8.0).abs() < 1e-9 && fe.report.dropped_pieces == 1 && (fe.report.dropped_volume - 1.0).abs() < 1e-9, "{:?}", fe.report);
     assert!((fe.union.signed_volume() - 9.0).abs() < 1e-9);
 }
+
+/// A closed box whose faces are `n` x `n` grids of triangles, the top face's inner vertices
+/// moved up and down by `wobble` in a fixed pattern (an STL face flat only to float precision).
+fn grid_box(lo: DVec3, hi: DVec3, n: usize, wobble: f64) -> TriMesh {
+    let mut positions: Vec<DVec3> = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let mut triangles = Vec::new();
+    let size = hi - lo;
+    // Each face: axis k fixed at lo or hi, (i, j) along the two other axes in right-handed order.
+    for (k, side) in [(0, 0.0), (0, 1.0), (1, 0.0), (1, 1.0), (2, 0.0), (2, 1.0)] {
+        let (u, v) = ((k + 1) % 3, (k + 2) % 3);
+        let mut node = |i: usize, j: usize| -> u32 {
+            let mut t = [0usize; 3];
+            t[k] = (side as usize) * n;
+            t[u] = i;
+            t[v] = j;
+            *index.entry(t).or_insert_with(|| {
+                let f = DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64) / n as f64;
+                let mut p = lo + f * size;
+                let inner = |c: usize| c > 0 && c < n;
+                if t[2] == n && inner(t[0]) && inner(t[1]) {
+                    p.z += wobble * [1.0, -0.5, 0.25, -1.0][(t[0] * 3 + t[1]) % 4];
+                }
+                positions.push(p);
+                (positions.len() - 1) as u32
+            })
+        };
+        for i in 0..n {
+            for j in 0..n {
+                let q = [node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)];
+                let (a, b) = if side == 1.0 { ([q[0], q[1], q[2]], [q[0], q[2], q[3]]) } else { ([q[0], q[2], q[1]], [q[0], q[3], q[2]]) };
+                triangles.push(a);
+                triangles.push(b);
+            }
+        }
+    }
+    TriMesh::new(positions, triangles)
+}
+
+/// The GE case in small: a part that overshoots a design-space face flat only to 3e-8 (as the
+/// GE design-space STL's faces), with a kept pad whose outer face lies on the fitted plane.
+/// Clipped and joined, the solid for FE has no crossing triangle pairs, its top is the
+/// design-space face, and its volume is that of (part ∩ space) ∪ pad = 108 + 25 - 16 = 117
+/// (the pad, moved out by 2e-4 of the diagonal before the clip, adds its side walls' share).
+#[test]
+fn part_and_pad_clipped_to_a_slightly_curved_face_do_not_cross() {
+    let space = grid_box(DVec3::ZERO, DVec3::new(10.0, 10.0, 4.0), 8, 3e-8);
+    let part = box_mesh(DVec3::new(2.0, 2.0, 1.0), DVec3::new(8.0, 8.0, 5.0));
+    let pad = box_mesh(DVec3::new(1.0, 1.0, 3.0), DVec3::new(6.0, 6.0, 4.0));
+    let fe = fe_solid("part", &part, &[("pad".into(), pad)], Some(&space)).expect("solid");
+    assert_eq!(fe.report.self_intersections, 0, "{:?}", fe.report);
+    assert_eq!(fe.report.pieces, 1, "{:?}", fe.report);
+    let top = fe.solid.positions.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
+    assert!((top - 4.0).abs() < 1e-7, "top at {top}");
+    let v = fe.solid.signed_volume();
+    // The pad's side walls inside the space (20 + the part's overlap) move out by at most 2 x
+    // 2e-4 of the diagonal (14.7): under 0.1 in volume.
+    assert!((v - 117.0).abs() < 0.1, "volume {v}");
+    assert!((fe.union.signed_volume() - (144.0 + 25.0 - 16.0)).abs() < 1e-6, "union {}", fe.union.signed_volume());
+}
