@@ -11,6 +11,7 @@ use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, Symbol
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::traits::{ComplexField, RealField};
 use faer::{Conj, MatMut, Par, Side};
+use medialcad_fem::solve::cholesky::inverse_permutation;
 use medialcad_fem::solve::csr::CsrMatrix;
 
 use crate::block::block_pcg;
@@ -48,16 +49,10 @@ impl MixedCholesky {
     /// `order[i]` i-th; `order` must be a permutation of the rows.
     pub fn analyse(a: &CsrMatrix, order: &[u32]) -> Result<MixedCholesky, TopoptError> {
         let n = a.n_rows;
-        let mut inverse = vec![u32::MAX; n];
-        for (i, &row) in order.iter().enumerate() {
-            match inverse.get_mut(row as usize) {
-                Some(slot) if *slot == u32::MAX => *slot = i as u32,
-                _ => return Err(TopoptError::Study(format!("Cholesky ordering: row {row} out of range or repeated"))),
-            }
+        if a.n_cols != n {
+            return Err(TopoptError::Study(format!("Cholesky of a {n} x {} matrix", a.n_cols)));
         }
-        if order.len() != n || a.n_cols != n {
-            return Err(TopoptError::Study(format!("Cholesky ordering of {} rows for a {n} x {} matrix", order.len(), a.n_cols)));
-        }
+        let inverse = inverse_permutation(order, n).map_err(TopoptError::Study)?;
         let ordering = SymmetricOrdering::Custom(PermRef::new_checked(order, &inverse, n));
         let symbolic = factorize_symbolic_cholesky(pattern(a), Side::Lower, ordering, Default::default())
             .map_err(|e| TopoptError::Study(format!("Cholesky analysis of {n} unknowns failed: {e:?}")))?;

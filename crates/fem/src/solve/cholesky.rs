@@ -35,6 +35,22 @@ fn out_of_memory(what: &str) -> FemError {
 /// Symbolic analysis (ordering and elimination tree) of a symmetric matrix.
 pub struct CholeskyAnalysis(SymbolicCholesky<u32>);
 
+/// The inverse of the elimination order `order` over `n` rows (`inverse[order[i]] = i`), or a
+/// message when `order` is not a permutation of `0..n`.
+pub fn inverse_permutation(order: &[u32], n: usize) -> Result<Vec<u32>, String> {
+    if order.len() != n {
+        return Err(format!("Cholesky ordering of {} rows for {n} rows", order.len()));
+    }
+    let mut inverse = vec![u32::MAX; n];
+    for (i, &row) in order.iter().enumerate() {
+        match inverse.get_mut(row as usize) {
+            Some(slot) if *slot == u32::MAX => *slot = i as u32,
+            _ => return Err(format!("Cholesky ordering: row {row} is out of range or repeated")),
+        }
+    }
+    Ok(inverse)
+}
+
 impl CholeskyAnalysis {
     /// Analyses the pattern of the lower triangle of the symmetric matrix `a` (cheap), ordered
     /// by approximate minimum degree.
@@ -47,16 +63,7 @@ impl CholeskyAnalysis {
     /// a permutation of the rows is an error.
     pub fn with_ordering(a: &CsrMatrix, order: &[u32]) -> Result<CholeskyAnalysis, FemError> {
         let n = a.n_rows;
-        let mut inverse = vec![u32::MAX; n];
-        for (i, &row) in order.iter().enumerate() {
-            match inverse.get_mut(row as usize) {
-                Some(slot) if *slot == u32::MAX => *slot = i as u32,
-                _ => return Err(FemError::Model(format!("Cholesky ordering: row {row} is out of range or repeated"))),
-            }
-        }
-        if order.len() != n {
-            return Err(FemError::Model(format!("Cholesky ordering of {} rows for {n} rows", order.len())));
-        }
+        let inverse = inverse_permutation(order, n).map_err(FemError::Model)?;
         Self::analyse(a, SymmetricOrdering::Custom(PermRef::new_checked(order, &inverse, n)))
     }
 
