@@ -29,12 +29,9 @@
 //! the pruned medial vertices (median of the nearest, [`crate::radii`]): on the top3d cantilever
 //! that reproduces the proposal better than keeping the Q-MAT optimal radii (swept-ball
 //! Hausdorff 2.22 / 5.38 % of the diagonal against 2.36 / 5.59 %, balls to proposal / proposal
-//! to balls). Measured (`cargo run --release -p medialcad-cage --example cage_report`,
-//! `reports/cage_acceptance.csv`): the Q-MAT path was taken on the top3d cantilever before it
-//! became a slab (the sheet path's 353 faces exceed its budget of 259), the sheet path on SimJEB
-//! 30, 40 and 252, where the
-//! Q-MAT collapse stops above the budget (noise topology at the junctions). The analytic plate,
-//! Y and frame tests pass with the chosen cages.
+//! to balls). The figures per case are in `reports/cage_acceptance.csv` (written by
+//! `cargo run --release -p medialcad-cage --example cage_report`); the analytic plate, Y, frame
+//! and T tests pass with the chosen cages.
 
 use glam::DVec3;
 use medialcad_medial::MedialMesh;

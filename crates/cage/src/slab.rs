@@ -52,6 +52,7 @@ impl Default for SlabOptions {
 /// A slab's mid-surface sheet and the faces of its bounding box across the sheet.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MidSurface {
+    /// The mid-surface sheet: one ball per grid ray, its radius half the material length.
     pub sheet: MedialMesh,
     /// The four bounding-box faces normal to the sheet's plane, as (axis, coordinate).
     pub faces: Vec<(usize, f64)>,

@@ -8,7 +8,7 @@ use std::time::Instant;
 use glam::DVec3;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::geometry::{hausdorff_sampled, TriangleBvh};
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions, Remeshed};
+use medialcad_mesh::remesh::{isotropic_remesh, AdaptiveSizing, RemeshOptions, Remeshed};
 use medialcad_mesh::{MeshError, TriMesh};
 use shapes::{coarse_box, grid_box, icosphere};
 
@@ -398,6 +398,16 @@ fn rejects_bad_input() {
         isotropic_remesh(&coarse_box(LO, HI), &bad_l),
         Err(MeshError::InvalidOption(_))
     ));
+    for (max_error, min_edge_length) in [(0.0, 0.1), (f64::NAN, 0.1), (0.01, 0.0)] {
+        let bad_sizing = RemeshOptions {
+            adaptive: Some(AdaptiveSizing { max_error, min_edge_length }),
+            ..Default::default()
+        };
+        assert!(matches!(
+            isotropic_remesh(&coarse_box(LO, HI), &bad_sizing),
+            Err(MeshError::InvalidOption(_))
+        ));
+    }
     assert!(isotropic_remesh(&TriMesh::default(), &RemeshOptions::default()).is_err());
     let out_of_range = TriMesh::new(p, vec![[0, 1, 9]]);
     assert!(matches!(

@@ -49,7 +49,8 @@ impl DirectSolver {
         Ok(DirectSolver { grid, held, void_modulus, system: None })
     }
 
-    /// Nodes left out of the current system as void (0 before the first solve).
+    /// Nodes left out of the current system, as void or outside the design domain (0 before the
+    /// first solve).
     pub fn left_out_nodes(&self) -> usize {
         self.system.as_ref().map_or(0, |s| s.nodes.iter().filter(|n| !**n).count())
     }

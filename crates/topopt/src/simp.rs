@@ -264,7 +264,8 @@ pub fn optimize(
             grid,
             &problem.fixed,
             Some(&domain_nodes),
-            Some(options.min_modulus),
+            // Void nodes may be left out only while the void's sensitivities vanish (p > 1).
+            (options.penal > 1.0).then_some(options.min_modulus),
             options.solver,
             &options.multigrid,
         )?,

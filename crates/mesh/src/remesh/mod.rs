@@ -133,6 +133,15 @@ pub fn isotropic_remesh_with_progress(
         }
         None => default_target_length(mesh, &surface),
     };
+    if let Some(a) = options.adaptive {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(a.max_error) || !positive(a.min_edge_length) {
+            return Err(MeshError::InvalidOption(format!(
+                "adaptive sizing needs a positive error bound and shortest edge, got {} and {}",
+                a.max_error, a.min_edge_length
+            )));
+        }
+    }
     work.reference_normal = vertex_normals(mesh);
     let (lines, line_normals) = features::mark_features(&mut work, options.feature_angle_deg);
     let sizing = options.adaptive.map(|a| {
