@@ -411,6 +411,8 @@ fn read_output(tg: &Tetgen, n_regions: usize) -> Result<TetMesh, FemError> {
 
 /// Find out why TetGen failed: mesh each body alone, without quality constraints, and name the
 /// first that fails; if each works alone, the bodies overlap or their interfaces do not match.
+/// The bodies passed [`checked_body`], so a body TetGen rejects alone is closed and free of
+/// crossings at the check's tolerance: TetGen finds a feature below its own tolerance.
 fn diagnose_failure(bodies: &[(String, TriMesh)]) -> FemError {
     for (name, body) in bodies {
         let single = [(name.clone(), body.clone())];
@@ -418,8 +420,16 @@ fn diagnose_failure(bodies: &[(String, TriMesh)]) -> FemError {
             .and_then(|plc| Ok((plc, interior_point(name, body)?)))
             .and_then(|(plc, p)| run_tetgen(&plc, &[p], None));
         if !matches!(alone, Ok(Some(_))) {
+            let shortest = body
+                .triangles
+                .iter()
+                .flat_map(|t| (0..3).map(move |i| body.positions[t[i] as usize].distance(body.positions[t[(i + 1) % 3] as usize])))
+                .fold(f64::INFINITY, f64::min);
             return FemError::Meshing(format!(
-                "TetGen cannot mesh body '{name}': its surface self-intersects or is not closed"
+                "TetGen cannot mesh body '{name}', although it is closed and free of crossings at \
+                 the check's tolerance: TetGen finds a feature below its own tolerance (near-coincident \
+                 facets, slivers or very short edges; the shortest edge is {shortest:.3e}); TetGen's \
+                 return code is printed on stdout as \"status = N\""
             ));
         }
     }
