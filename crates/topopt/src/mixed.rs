@@ -8,7 +8,7 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::SparseColMatRef;
 use faer::traits::{ComplexField, RealField};
 use faer::{Conj, MatMut, Par, Side};
 use medialcad_fem::solve::cholesky::inverse_permutation;
@@ -34,11 +34,6 @@ pub struct MixedCholesky {
     single_matrix: Vec<f32>,
 }
 
-/// The pattern of `a` as faer's column view (CSR of a symmetric matrix = CSC).
-fn pattern(a: &CsrMatrix) -> SymbolicSparseColMatRef<'_, u32> {
-    SymbolicSparseColMatRef::new_checked(a.n_rows, a.n_rows, &a.row_ptr, None, &a.col_idx)
-}
-
 /// Out of memory allocating part of the factorization.
 fn out_of_memory(what: &str) -> TopoptError {
     TopoptError::Study(format!("out of memory allocating the Cholesky {what}: use solver = \"mgcg\""))
@@ -54,7 +49,7 @@ impl MixedCholesky {
         }
         let inverse = inverse_permutation(order, n).map_err(TopoptError::Study)?;
         let ordering = SymmetricOrdering::Custom(PermRef::new_checked(order, &inverse, n));
-        let symbolic = factorize_symbolic_cholesky(pattern(a), Side::Lower, ordering, Default::default())
+        let symbolic = factorize_symbolic_cholesky(a.as_faer_symmetric().symbolic(), Side::Lower, ordering, Default::default())
             .map_err(|e| TopoptError::Study(format!("Cholesky analysis of {n} unknowns failed: {e:?}")))?;
         Ok(MixedCholesky { symbolic, values: Values::Single(Vec::new()), single_matrix: Vec::new() })
     }
@@ -73,7 +68,7 @@ impl MixedCholesky {
         };
         self.single_matrix.clear();
         self.single_matrix.extend(a.values.iter().map(|&v| v as f32));
-        let matrix = SparseColMatRef::new(pattern(a), &self.single_matrix);
+        let matrix = SparseColMatRef::new(a.as_faer_symmetric().symbolic(), &self.single_matrix);
         if numeric(&self.symbolic, &mut single, matrix)? {
             self.values = Values::Single(single);
             return Ok(());
@@ -84,7 +79,7 @@ impl MixedCholesky {
     /// Numeric factorization of `a` in f64; a non-positive pivot is `Singular`.
     fn factorize_double(&mut self, a: &CsrMatrix) -> Result<(), TopoptError> {
         let mut double = Vec::new();
-        if !numeric(&self.symbolic, &mut double, SparseColMatRef::new(pattern(a), &a.values))? {
+        if !numeric(&self.symbolic, &mut double, a.as_faer_symmetric())? {
             return Err(TopoptError::Fem(medialcad_fem::FemError::Singular(
                 "Cholesky found a non-positive pivot: the model is not fixed against all rigid-body motions".into(),
             )));
