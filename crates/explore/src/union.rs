@@ -21,6 +21,7 @@ use manifold_rust::linalg::Vec3;
 use manifold_rust::manifold::Manifold;
 use manifold_rust::types::{BooleanEngine, Error, MeshGL64, OpType};
 use medialcad_mesh::check::{check_and_repair, intersecting_triangles, RepairOptions, RELATIVE_WELD_TOLERANCE};
+use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::union_find::UnionFind;
 use medialcad_mesh::TriMesh;
 use serde::Serialize;
@@ -52,10 +53,12 @@ pub struct UnionReport {
     pub clipped_volume: f64,
     /// Pieces of the (clipped) part joined with the bodies.
     pub pieces: usize,
-    /// Pieces dropped because they are not joined to the largest one (FE needs one body), with
-    /// their total volume.
-    pub dropped_pieces: usize,
-    pub dropped_volume: f64,
+    /// Volumes of the pieces dropped because they are not joined to the largest one (FE needs
+    /// one body), largest first.
+    pub dropped: Vec<f64>,
+    /// Volumes (positive) of the enclosed cavities filled because they are below
+    /// [`CAVITY_FILL`] of the solid's volume, largest first.
+    pub filled_cavities: Vec<f64>,
     /// Volume of the solid for FE.
     pub volume: f64,
     /// Crossing triangle pairs of the solid for FE ([`self_intersections`]).
@@ -79,9 +82,24 @@ impl UnionReport {
             format!("clean ({} pieces)", p.pieces)
         };
         format!(
-            "- {name}: {resolution}; clipped to the design space {:.1}; joined with the bodies: {} pieces, {} dropped (V {:.1}); solid for FE V {:.1}, {} crossing triangle pairs\n",
-            self.clipped_volume, self.pieces, self.dropped_pieces, self.dropped_volume, self.volume, self.self_intersections
+            "- {name}: {resolution}; clipped to the design space {:.1}; joined with the bodies: {} pieces; repaired for FE: {}, {}; solid for FE V {:.1}, {} crossing triangle pairs\n",
+            self.clipped_volume,
+            self.pieces,
+            volume_list("detached piece dropped", "detached pieces dropped", &self.dropped),
+            volume_list("enclosed cavity filled", "enclosed cavities filled", &self.filled_cavities),
+            self.volume,
+            self.self_intersections
         )
+    }
+}
+
+/// "no X", "1 X (V v)" or "n Xs (V total: v1, v2, ...)" for the report.
+fn volume_list(one: &str, many: &str, volumes: &[f64]) -> String {
+    let each = || volumes.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", ");
+    match volumes {
+        [] => format!("no {many}"),
+        [v] => format!("1 {one} (V {v:.3})"),
+        _ => format!("{} {many} (V {:.3}: {})", volumes.len(), volumes.iter().sum::<f64>(), each()),
     }
 }
 
@@ -91,15 +109,15 @@ pub struct FeSolid {
     /// The resolved part joined with the bodies: what containment is measured on.
     pub union: TriMesh,
     /// The solid for FE: the union, with the part clipped to the design space first if asked,
-    /// reduced to its largest piece (with its cavities), since the FE model holds one body.
+    /// reduced to one closed body ([`one_body`]), since the FE model holds one.
     pub solid: TriMesh,
     pub report: UnionReport,
 }
 
 /// The solids a part is judged by: the part resolved ([`resolve_part`]) and joined with the
 /// bodies ([`union_all`]); for FE, the part and the bodies are clipped to `clip` (the design
-/// space) when given ([`clipped_union`]), and the result is reduced to its largest piece. Every
-/// step is reported.
+/// space) when given ([`clipped_union`]), and the result is reduced to one body ([`one_body`]).
+/// Every step is reported.
 pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>) -> Result<FeSolid, ExploreError> {
     let (resolved, part_report) = resolve_part(name, part)?;
     let join = |mesh: &TriMesh| -> Result<TriMesh, ExploreError> {
@@ -119,17 +137,17 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
     };
     let joined = split_pinched_vertices(&joined);
     let all = pieces(&joined);
-    let (solid, dropped) = largest_piece(&joined, &all);
+    let body = one_body(&joined, &all);
     let report = UnionReport {
         part: part_report,
         clipped_volume,
         pieces: all.iter().filter(|p| p.volume > 0.0).count(),
-        dropped_pieces: dropped.len(),
-        dropped_volume: dropped.iter().map(|p| p.volume).sum(),
-        volume: solid.signed_volume(),
-        self_intersections: self_intersections(&solid),
+        dropped: body.dropped,
+        filled_cavities: body.filled,
+        volume: body.solid.signed_volume(),
+        self_intersections: self_intersections(&body.solid),
     };
-    Ok(FeSolid { union, solid, report })
+    Ok(FeSolid { union, solid: body.solid, report })
 }
 
 /// Bodies are moved out by this fraction of the diagonal (and up to twice it) before the clip.
@@ -425,19 +443,46 @@ pub fn pieces(mesh: &TriMesh) -> Vec<Piece> {
     out
 }
 
-/// The largest piece with the cavities inside its bounding box, and the pieces left out.
-fn largest_piece(mesh: &TriMesh, all: &[Piece]) -> (TriMesh, Vec<Piece>) {
+/// Enclosed cavities below this fraction of the solid's volume are filled for FE: a void that
+/// small changes the stiffness by the order of its volume fraction (the dilute-void estimate),
+/// far below the FE's discretization error, and TetGen meshes one body without cavities.
+pub const CAVITY_FILL: f64 = 1e-3;
+
+/// The solid for FE made from the pieces of a mesh ([`one_body`]) and what was left out.
+struct OneBody {
+    solid: TriMesh,
+    /// Volumes of the pieces not joined to the largest, largest first.
+    dropped: Vec<f64>,
+    /// Volumes of the cavities filled, largest first.
+    filled: Vec<f64>,
+}
+
+/// One closed body for FE: the largest piece with the enclosed cavities (pieces of negative
+/// volume whose first vertex has a winding number above 1/2 in it) of at least [`CAVITY_FILL`]
+/// of its volume; smaller cavities are filled (left out), and the other pieces, which the largest
+/// does not hold, are dropped.
+fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let Some(main) = (0..all.len()).max_by(|&a, &b| all[a].volume.total_cmp(&all[b].volume).then(b.cmp(&a))) else {
-        return (mesh.clone(), Vec::new());
+        return OneBody { solid: mesh.clone(), dropped: Vec::new(), filled: Vec::new() };
     };
-    let bbox = |p: &Piece| medialcad_mesh::types::bbox_of(&p.faces.iter().flat_map(|&f| mesh.corners(f)).collect::<Vec<_>>());
-    let (lo, hi) = bbox(&all[main]).unwrap_or_default();
-    let keep = |i: usize| i == main || (all[i].volume < 0.0 && bbox(&all[i]).is_some_and(|(a, b)| a.cmpge(lo).all() && b.cmple(hi).all()));
-    let mut faces: Vec<usize> = (0..all.len()).filter(|&i| keep(i)).flat_map(|i| all[i].faces.iter().copied()).collect();
+    let submesh = |i: usize| TriMesh::new(mesh.positions.clone(), all[i].faces.iter().map(|&f| mesh.triangles[f]).collect());
+    let outer = TriangleBvh::new(&submesh(main));
+    let enclosed = |i: usize| all[i].volume < 0.0 && outer.contains(mesh.positions[mesh.triangles[all[i].faces[0]][0] as usize]);
+    let (mut kept, mut dropped, mut filled) = (vec![main], Vec::new(), Vec::new());
+    for i in (0..all.len()).filter(|&i| i != main) {
+        match enclosed(i) {
+            true if -all[i].volume >= CAVITY_FILL * all[main].volume => kept.push(i),
+            true => filled.push(-all[i].volume),
+            false => dropped.push(all[i].volume),
+        }
+    }
+    let mut faces: Vec<usize> = kept.iter().flat_map(|&i| all[i].faces.iter().copied()).collect();
     faces.sort_unstable();
-    let dropped = (0..all.len()).filter(|&i| !keep(i)).map(|i| all[i].clone()).collect();
     let triangles = faces.iter().map(|&f| mesh.triangles[f]).collect();
-    (compact(&TriMesh::new(mesh.positions.clone(), triangles)), dropped)
+    let largest_first = |v: &mut Vec<f64>| v.sort_by(|a, b| b.total_cmp(a));
+    largest_first(&mut dropped);
+    largest_first(&mut filled);
+    OneBody { solid: compact(&TriMesh::new(mesh.positions.clone(), triangles)), dropped, filled }
 }
 
 /// The mesh with every vertex whose faces form several fans (pieces or sheets of the solid that

@@ -1,8 +1,10 @@
 //! Solids for FE (`explore::union`): a self-overlapping part is resolved to its union, pinched
-//! vertices are split, and only the largest piece goes to FE; checked against box volumes.
+//! vertices are split, and one body goes to FE (the largest piece, its small cavities filled);
+//! checked against box volumes.
 
 use glam::DVec3;
-use medialcad_explore::union::{fe_solid, pieces, resolve_part, split_pinched_vertices};
+use medialcad_explore::union::{fe_solid, pieces, resolve_part, split_pinched_vertices, CAVITY_FILL};
+use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
 
@@ -44,8 +46,50 @@ fn boxes_touching_at_a_corner_are_split_and_the_larger_kept() {
     assert_eq!(split.positions.len(), joined.positions.len() + 1);
     assert_eq!(pieces(&split).len(), 2);
     let fe = fe_solid("corner boxes", &both(&big, &small), &[], None).expect("solid");
-    assert!((fe.solid.signed_volume() - 8.0).abs() < 1e-9 && fe.report.dropped_pieces == 1 && (fe.report.dropped_volume - 1.0).abs() < 1e-9, "{:?}", fe.report);
+    assert!((fe.solid.signed_volume() - 8.0).abs() < 1e-9 && fe.report.dropped.len() == 1 && (fe.report.dropped[0] - 1.0).abs() < 1e-9, "{:?}", fe.report);
     assert!((fe.union.signed_volume() - 9.0).abs() < 1e-9);
+}
+
+/// A box mesh turned inside out: the surface of a cavity.
+fn cavity(lo: DVec3, hi: DVec3) -> TriMesh {
+    let mut mesh = box_mesh(lo, hi);
+    mesh.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+    mesh
+}
+
+/// A 10 mm cube with two enclosed cavities (0.5 mm, below [`CAVITY_FILL`] of its volume, and
+/// 3 mm, above it) and a detached 0.5 mm cube: the solid for FE is one body with the large
+/// cavity, V = 1000 - 27; the small cavity is reported filled and the detached cube dropped,
+/// each with its volume, and the FE mesher's check finds one body and one cavity.
+#[test]
+fn small_cavities_are_filled_and_detached_pieces_dropped() {
+    let cube = box_mesh(DVec3::ZERO, DVec3::splat(10.0));
+    let small = cavity(DVec3::splat(2.0), DVec3::splat(2.5));
+    let large = cavity(DVec3::splat(5.0), DVec3::splat(8.0));
+    let detached = box_mesh(DVec3::splat(12.0), DVec3::splat(12.5));
+    const { assert!(0.125 < CAVITY_FILL * 1000.0 && 27.0 > CAVITY_FILL * 1000.0) };
+    let part = both(&both(&both(&cube, &small), &large), &detached);
+    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let r = &fe.report;
+    assert!(r.filled_cavities.len() == 1 && (r.filled_cavities[0] - 0.125).abs() < 1e-9, "{r:?}");
+    assert!(r.dropped.len() == 1 && (r.dropped[0] - 0.125).abs() < 1e-9, "{r:?}");
+    assert!((fe.solid.signed_volume() - 973.0).abs() < 1e-9 && (r.volume - 973.0).abs() < 1e-9, "{r:?}");
+    let line = r.markdown("cube");
+    assert!(line.contains("1 enclosed cavity filled (V 0.125)") && line.contains("1 detached piece dropped (V 0.125)"), "{line}");
+    let options = RepairOptions { min_island_fraction: 0.0, ..RepairOptions::default() };
+    let (_, check) = check_and_repair(&fe.solid, &options).expect("checked");
+    assert_eq!(check.bodies.iter().map(|b| b.cavity_in.is_some()).collect::<Vec<_>>(), [false, true], "{:?}", check.bodies);
+}
+
+/// With only the small cavity, the solid for FE is one closed body without cavities, as TetGen
+/// needs.
+#[test]
+fn a_cube_with_a_small_cavity_becomes_one_body() {
+    let part = both(&box_mesh(DVec3::ZERO, DVec3::splat(10.0)), &cavity(DVec3::splat(2.0), DVec3::splat(2.5)));
+    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let (_, check) = check_and_repair(&fe.solid, &RepairOptions::default()).expect("checked");
+    assert_eq!(check.bodies.len(), 1, "{:?}", check.bodies);
+    assert!((fe.solid.signed_volume() - 1000.0).abs() < 1e-9 && fe.report.filled_cavities.len() == 1, "{:?}", fe.report);
 }
 
 /// A closed box whose faces are `n` x `n` grids of triangles, the top face's inner vertices
