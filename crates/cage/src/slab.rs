@@ -362,11 +362,16 @@ pub(crate) fn split_rims_at_faces(curves: &mut Curves, segmentation: &Segmentati
 /// Untangling passes of [`untangle`].
 const UNTANGLE_PASSES: usize = 20;
 
-/// Moves the interior vertices of quads that are turned over in the sheet's plane (normal
-/// `normal`; against the orientation of most faces) to the mean of their edge neighbours
-/// (Laplacian untangling), until none is left or [`UNTANGLE_PASSES`]. The quad mesher makes a
-/// triangle's centre its quads' common vertex, which lies outside the outline when a long
-/// coarse edge spans a concave stretch of it next to a short one (a face run's holding edge).
+/// Moves the vertices of quads that are turned over or not convex in the sheet's plane (normal
+/// `normal`; against the orientation of most faces), until none is left or [`UNTANGLE_PASSES`]
+/// (Laplacian untangling, all moves of a pass from the old positions): every interior vertex of
+/// a turned-over quad and every interior vertex at a reflex corner to the mean of its edge
+/// neighbours; a boundary vertex at a reflex corner halfway to the mean of its two boundary
+/// neighbours (the outline's chord). The quad mesher makes a triangle's centre its quads'
+/// common vertex, which lies outside the outline when a long coarse edge spans a concave
+/// stretch of it next to a short one (a face run's holding edge), or when a coarse edge's
+/// midpoint is a corner of the outline (the cantilever's hole tips): the limit surface of such
+/// a net folds over, and TetGen rejects the folds' slivers.
 pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
     let mut edges: BTreeMap<[u32; 2], usize> = BTreeMap::new();
     let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
@@ -378,30 +383,48 @@ pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
             neighbours[b as usize].push(a);
         }
     }
-    let mut boundary = vec![false; mesh.positions.len()];
-    for (e, _) in edges.iter().filter(|(_, &n)| n == 1) {
-        e.iter().for_each(|&v| boundary[v as usize] = true);
+    let mut rim: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
+    for (&[a, b], _) in edges.iter().filter(|(_, &n)| n == 1) {
+        rim[a as usize].push(b);
+        rim[b as usize].push(a);
     }
     for list in &mut neighbours {
         list.sort_unstable();
         list.dedup();
     }
     for _ in 0..UNTANGLE_PASSES {
-        let area = |face: &Vec<u32>| {
-            let p: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
-            (0..p.len()).map(|k| p[k].cross(p[(k + 1) % p.len()])).sum::<DVec3>().dot(normal)
-        };
+        let p = &mesh.positions;
+        let area = |face: &Vec<u32>| (0..face.len()).map(|k| p[face[k] as usize].cross(p[face[(k + 1) % face.len()] as usize])).sum::<DVec3>().dot(normal);
         let areas: Vec<f64> = mesh.faces.iter().map(area).collect();
         let sign = areas.iter().sum::<f64>().signum();
-        let mut moved: Vec<u32> = mesh.faces.iter().zip(&areas).filter(|(_, &a)| a * sign <= 0.0).flat_map(|(f, _)| f.iter().copied()).filter(|&v| !boundary[v as usize]).collect();
+        let mut moved: Vec<u32> = Vec::new();
+        for (face, a) in mesh.faces.iter().zip(&areas) {
+            let m = face.len();
+            if a * sign <= 0.0 {
+                moved.extend(face.iter().copied().filter(|&v| rim[v as usize].is_empty()));
+            }
+            let turn = |k: usize| {
+                let [u, v, w] = [face[(k + m - 1) % m], face[k], face[(k + 1) % m]].map(|i| p[i as usize]);
+                (v - u).cross(w - v).dot(normal)
+            };
+            moved.extend((0..m).filter(|&k| turn(k) * sign < 0.0).map(|k| face[k]));
+        }
         if moved.is_empty() {
             return;
         }
         moved.sort_unstable();
         moved.dedup();
-        for v in moved {
-            let n = &neighbours[v as usize];
-            mesh.positions[v as usize] = n.iter().map(|&u| mesh.positions[u as usize]).sum::<DVec3>() / n.len() as f64;
+        let mean = |list: &[u32]| list.iter().map(|&u| p[u as usize]).sum::<DVec3>() / list.len() as f64;
+        let targets: Vec<(u32, DVec3)> = moved
+            .iter()
+            .filter_map(|&v| match rim[v as usize].len() {
+                0 => Some((v, mean(&neighbours[v as usize]))),
+                2 => Some((v, 0.5 * (p[v as usize] + mean(&rim[v as usize])))),
+                _ => None,
+            })
+            .collect();
+        for (v, q) in targets {
+            mesh.positions[v as usize] = q;
         }
     }
 }
@@ -445,5 +468,38 @@ mod tests {
     #[test]
     fn a_cube_is_no_slab() {
         assert!(mid_surface(&box_mesh(DVec3::splat(10.0), 0.0), &SlabOptions::default()).is_none());
+    }
+
+    /// Whether every corner of every face turns the same way about `normal` as the faces' total.
+    fn all_convex(mesh: &PolyMesh, normal: DVec3) -> bool {
+        let p = &mesh.positions;
+        let turns: Vec<f64> = mesh.faces.iter().flat_map(|f| {
+            let m = f.len();
+            (0..m).map(move |k| (p[f[k] as usize] - p[f[(k + m - 1) % m] as usize]).cross(p[f[(k + 1) % m] as usize] - p[f[k] as usize]).dot(normal))
+        }).collect();
+        turns.iter().all(|t| *t > 0.0) || turns.iter().all(|t| *t < 0.0)
+    }
+
+    #[test]
+    fn a_triangle_split_at_its_centre_with_a_corner_for_a_midpoint_is_made_convex() {
+        // The triangle (0,0), (4,0), (0,4) in the x-z plane split into three quads at its
+        // centroid, the midpoint of its long edge a corner of the outline pulled in to (1.2, 1.2)
+        // (the cantilever's hole tips): no quad is turned over, but two are not convex (the
+        // centroid lies outside the outline), so the limit surface folds.
+        let xz = |x: f64, z: f64| DVec3::new(x, 0.0, z);
+        let positions = vec![xz(0.0, 0.0), xz(4.0, 0.0), xz(0.0, 4.0), xz(2.0, 0.0), xz(1.2, 1.2), xz(0.0, 2.0), xz(4.0 / 3.0, 4.0 / 3.0)];
+        let faces = vec![vec![0, 3, 6, 5], vec![1, 4, 6, 3], vec![2, 5, 6, 4]];
+        let mut mesh = PolyMesh { positions, faces, group_names: vec!["sheet0".into()], face_group: vec![0; 3] };
+        assert!(!all_convex(&mesh, DVec3::Y));
+        let before = mesh.positions.clone();
+        untangle(&mut mesh, DVec3::Y);
+        assert!(all_convex(&mesh, DVec3::Y), "{:?}", mesh.positions);
+        // The outline's convex corners and straight midpoints stay; the pulled-in midpoint
+        // moves towards its chord (2, 2), into the quads' former hole.
+        for v in [0, 1, 2, 3, 5] {
+            assert_eq!(mesh.positions[v], before[v]);
+        }
+        let m = mesh.positions[4];
+        assert!(m.x > 1.2 && m.x <= 2.0 && (m.x - m.z).abs() < 1e-12, "{m}");
     }
 }
