@@ -83,7 +83,8 @@ pub fn block_dot(a: &[f64], b: &[f64], k: usize) -> Vec<f64> {
 
 /// Solves A X = B column by column with the SPD preconditioner `precond(R, Z)` (applied to
 /// all columns at once), from the initial guess in `x`; column c stops at ||b_c - A x_c|| <=
-/// `tolerance` ||b_c||. Returns the iterations per column; error after `max_iterations`.
+/// `tolerance` ||b_c|| (the product A X is skipped for a zero guess). Returns the iterations per
+/// column; error after `max_iterations`.
 pub fn block_pcg(
     a: &CsrMatrix,
     b: &[f64],
@@ -98,9 +99,12 @@ pub fn block_pcg(
     for (c, _) in b_norm.iter().enumerate().filter(|(_, bn)| **bn == 0.0) {
         x.iter_mut().skip(c).step_by(k).for_each(|v| *v = 0.0);
     }
-    let mut r = vec![0.0; n];
-    block_mul(a, x, &mut r, k);
-    r.par_iter_mut().zip(b).for_each(|(ri, bi)| *ri = bi - *ri);
+    let mut r = b.to_vec();
+    if x.iter().any(|v| *v != 0.0) {
+        let mut ax = vec![0.0; n];
+        block_mul(a, x, &mut ax, k);
+        r.par_iter_mut().zip(&ax).for_each(|(ri, axi)| *ri -= axi);
+    }
     let mut iterations = vec![0usize; k];
     let residual_ok = |r: &[f64]| -> Vec<bool> {
         block_dot(r, r, k).iter().zip(&b_norm).map(|(rr, bn)| rr.sqrt() <= tolerance * bn).collect()

@@ -90,12 +90,15 @@ impl DirectSolver {
 
     /// Full-length displacements (zero at held and left-out dofs) for the element moduli and
     /// full-length loads, with the CG steps on the f32 factor per load case (see
-    /// [`MixedCholesky::solve`], to the relative residual `tolerance`).
+    /// [`MixedCholesky::solve`], to the relative residual `tolerance`), started from the
+    /// full-length displacements `start` (one per load case, e.g. the previous iteration's; or
+    /// none: from zero).
     pub fn solve(
         &mut self,
         ke: &Hex8Stiffness,
         moduli: &[f64],
         loads: &[Vec<f64>],
+        start: &[Vec<f64>],
         tolerance: f64,
     ) -> Result<(Vec<Vec<f64>>, Vec<usize>), TopoptError> {
         let needed = self.needed_nodes(moduli, loads);
@@ -105,7 +108,7 @@ impl DirectSolver {
         let n = system.stiffness.n_free();
         let m = loads.len();
         let b = interleave(&system.stiffness, loads);
-        let mut x = vec![0.0; n * m];
+        let mut x = if start.len() == m { interleave(&system.stiffness, start) } else { vec![0.0; n * m] };
         let steps = system.factor.solve(&system.matrix, &b, &mut x, m, tolerance)?;
         let displacements = (0..m).map(|c| system.stiffness.expand(&column(&x, m, c))).collect();
         Ok((displacements, steps))

@@ -106,10 +106,9 @@ impl LinearSolver {
         self.solve_from(ke, moduli, loads, &[], self.pcg.tolerance)
     }
 
-    /// [`LinearSolver::solve`] with MGCG warm-started from the full-length displacements `start`
+    /// [`LinearSolver::solve`] with CG warm-started from the full-length displacements `start`
     /// (one per load case, or none: from zero) and stopped at the relative residual `tolerance`
-    /// (a direct solve ignores `start` and refines to the smaller of `tolerance` and
-    /// `cg_tolerance`).
+    /// (a direct solve refines to the smaller of `tolerance` and `cg_tolerance`).
     pub fn solve_from(
         &self,
         ke: &Hex8Stiffness,
@@ -121,7 +120,7 @@ impl LinearSolver {
         match &self.method {
             Method::Direct(direct) => {
                 let mut direct = direct.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
-                direct.solve(ke, moduli, loads, tolerance.min(self.pcg.tolerance))
+                direct.solve(ke, moduli, loads, start, tolerance.min(self.pcg.tolerance))
             }
             Method::Multigrid(system, hierarchy) => {
                 let k = system.assemble(ke, moduli);

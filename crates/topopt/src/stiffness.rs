@@ -28,15 +28,19 @@ pub struct ReducedStiffness {
     col_idx: Vec<u32>,
 }
 
-/// The neighbour nodes of node `n` (offsets in -1..=1 per axis, inside the grid) in ascending id
-/// order, each with its slot (dz + 1) 9 + (dx + 1) 3 + (dy + 1).
-fn neighbours(grid: &Grid, n: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
+/// Calls `visit(m, slot)` for the neighbour nodes m of node `n` (offsets in -1..=1 per axis,
+/// inside the grid) in ascending id order, slot = (dz + 1) 9 + (dx + 1) 3 + (dy + 1).
+fn for_each_neighbour(grid: &Grid, n: usize, mut visit: impl FnMut(usize, usize)) {
     let [ix, iy, iz] = grid.node_coords(n);
     let dims = grid.node_dims();
-    let inside = |i: usize, d: usize, m: usize| (i + d >= 1) && (i + d <= m);
-    (0..3).flat_map(move |dz| (0..3).flat_map(move |dx| (0..3).map(move |dy| (dx, dy, dz))))
-        .filter(move |&(dx, dy, dz)| inside(ix, dx, dims[0]) && inside(iy, dy, dims[1]) && inside(iz, dz, dims[2]))
-        .map(move |(dx, dy, dz)| (grid.node([ix + dx - 1, iy + dy - 1, iz + dz - 1]), dz * 9 + dx * 3 + dy))
+    let range = |i: usize, m: usize| i.saturating_sub(1)..(i + 2).min(m);
+    for z in range(iz, dims[2]) {
+        for x in range(ix, dims[0]) {
+            for y in range(iy, dims[1]) {
+                visit(grid.node([x, y, z]), (z + 1 - iz) * 9 + (x + 1 - ix) * 3 + (y + 1 - iy));
+            }
+        }
+    }
 }
 
 impl ReducedStiffness {
@@ -58,9 +62,9 @@ impl ReducedStiffness {
         let mut row_ptr = vec![0u32];
         let mut col_idx = Vec::new();
         for &d in &dof_of_row {
-            for (m, _) in neighbours(&grid, d as usize / 3) {
+            for_each_neighbour(&grid, d as usize / 3, |m, _| {
                 col_idx.extend((0..3).map(|j| row_of_dof[3 * m + j]).filter(|&r| r != FIXED));
-            }
+            });
             let len = u32::try_from(col_idx.len())
                 .map_err(|_| TopoptError::Study("the stiffness matrix exceeds 2^32 entries".into()))?;
             row_ptr.push(len);
@@ -151,17 +155,21 @@ impl ReducedStiffness {
                 }
             }
         }
-        let columns: Vec<usize> = neighbours(grid, n)
-            .flat_map(|(m, slot)| (0..3).map(move |j| (3 * m + j, slot * 3 + j)))
-            .filter(|&(d, _)| self.row_of_dof[d] != FIXED)
-            .map(|(_, sj)| sj)
-            .collect();
+        // The free neighbour dofs (slot, component) in pattern order.
+        let mut columns = [(0u8, 0u8); 81];
+        let mut count = 0;
+        for_each_neighbour(grid, n, |m, slot| {
+            for j in (0..3).filter(|&j| self.row_of_dof[3 * m + j] != FIXED) {
+                columns[count] = (slot as u8, j as u8);
+                count += 1;
+            }
+        });
         let mut at = 0;
         for i in (0..3).filter(|&i| self.row_of_dof[3 * n + i] != FIXED) {
-            for (o, &sj) in out[at..].iter_mut().zip(&columns) {
-                *o = acc[sj / 3][i][sj % 3];
+            for (o, &(slot, j)) in out[at..at + count].iter_mut().zip(&columns[..count]) {
+                *o = acc[slot as usize][i][j as usize];
             }
-            at += columns.len();
+            at += count;
         }
         at
     }

@@ -79,7 +79,7 @@ fn void_nodes_are_left_out_and_come_back() {
     let hole = |[ix, _, iz]: [usize; 3]| (5..11).contains(&ix) && (1..5).contains(&iz);
     let with_hole = moduli(&grid, hole);
     let compliance = |solver: &mut DirectSolver, moduli: &[f64]| -> Vec<f64> {
-        let (u, _) = solver.solve(&ke, moduli, &loads, 1e-12).unwrap();
+        let (u, _) = solver.solve(&ke, moduli, &loads, &[], 1e-12).unwrap();
         loads.iter().zip(&u).map(|(f, u)| dot(f, u)).collect()
     };
     let mut full = DirectSolver::new(grid, fixed.clone(), None).unwrap();
