@@ -26,8 +26,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::containment::{containment, SpaceShape};
 use crate::pipeline::{write_reconstruction, PreparedSurface, ReconstructOptions, Reconstruction};
-use crate::union::fe_solid;
-use crate::run::{number, part_fe, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
+use crate::run::{number, part_fe, part_solid, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
 use crate::study::LoadedStudy;
 use crate::ExploreError;
 use design::{CoarseFe, Designer, Measured, ParameterKind, Target};
@@ -227,7 +226,7 @@ impl StudyContext<'_> {
             limit: built.limit,
         };
         write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
-        let part = fe_solid(model, &result.limit, self.bodies, self.clip)?;
+        let (part, _) = part_solid(model, &result.limit, self.bodies, self.clip)?;
         if !self.bodies.is_empty() || part.report.part.resolved {
             write_stl(out.join("union.stl"), &part.solid, StlFormat::Binary)?;
         }

@@ -10,7 +10,7 @@ use common::{repo, write_study};
 use medialcad_explore::containment::{containment, SpaceShape};
 use medialcad_explore::optimize::design::{ParameterKind, Target};
 use medialcad_explore::pipeline::{edited_solid, prepare_surface, reconstruct};
-use medialcad_explore::run::reconstruct_options;
+use medialcad_explore::run::{part_solid, reconstruct_options};
 use medialcad_explore::{load_study, run_study};
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::io::read_tri_mesh;
@@ -62,6 +62,23 @@ fn a_slab_study_is_reconstructed_inside_its_box_with_its_group_rim_options() {
     let (v, v_hint) = (result.limit.signed_volume(), hinted.signed_volume());
     eprintln!("plate: V {v:.1} with rim_scale 0.6, {v_hint:.1} with the hint");
     assert!(v > v_hint * 1.005, "{v} vs {v_hint}");
+}
+
+/// A kept plate the part already fills is not joined for FE (its faces on the part's would only
+/// leave steps for TetGen to refine); one half outside the part is.
+#[test]
+fn a_body_inside_the_part_is_not_joined_and_one_outside_is() {
+    let cuboid = |min: [f64; 3], max: [f64; 3]| medialcad_mesh::primitives::box_mesh(min.into(), max.into());
+    let part = cuboid([0.0; 3], [10.0, 4.0, 4.0]);
+    let bodies = vec![
+        ("inside".to_string(), cuboid([0.0, 0.5, 0.5], [1.0, 3.5, 3.5])),
+        ("half out".to_string(), cuboid([-1.0, 0.5, 0.5], [1.0, 3.5, 3.5])),
+    ];
+    let (solid, filled) = part_solid("part", &part, &bodies, None).expect("solid");
+    assert_eq!(filled, ["inside"]);
+    // The part (160) and the half of the second body outside it (1 x 3 x 3).
+    let v = solid.solid.signed_volume();
+    assert!((v - 169.0).abs() < 1e-9, "{v}");
 }
 
 #[test]

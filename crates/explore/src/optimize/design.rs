@@ -179,7 +179,7 @@ pub struct Designer<'a> {
     pub model: FeModel,
     pub element_size: f64,
     pub space: &'a SpaceShape,
-    /// Non-design bodies joined to every design for FE and containment.
+    /// Non-design bodies joined to every design for FE and containment (those it does not fill).
     pub bodies: &'a [(String, TriMesh)],
     /// The design-space surface every design is clipped to before FE, when the study asks.
     pub clip: Option<&'a TriMesh>,
@@ -209,7 +209,7 @@ impl Designer<'_> {
     /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
         let start = Instant::now();
-        let part = crate::union::fe_solid("design", &built.limit, self.bodies, self.clip)?;
+        let (part, _) = crate::run::part_solid("design", &built.limit, self.bodies, self.clip)?;
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
