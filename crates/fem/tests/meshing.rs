@@ -1,6 +1,8 @@
 //! TetGen meshing: volumes, region tags, conforming interfaces and input errors.
 
 mod common;
+#[path = "../../mesh/tests/shapes/mod.rs"]
+mod shapes;
 
 use std::collections::BTreeSet;
 
@@ -8,6 +10,7 @@ use common::{box_mesh, icosphere, rel, repo_root};
 use glam::DVec3;
 use medialcad_fem::meshing::{mesh_bodies, MeshOptions};
 use medialcad_fem::{ElementOrder, FemError};
+use medialcad_mesh::remesh::{isotropic_remesh, AdaptiveSizing, RemeshOptions};
 use medialcad_mesh::TriMesh;
 
 fn tet4(size: f64) -> MeshOptions {
@@ -222,4 +225,38 @@ fn overlapping_bodies_and_split_bodies_are_rejected() {
         msg.contains("'pair'") && msg.contains("2 separate pieces"),
         "{msg}"
     );
+}
+
+#[test]
+fn the_tet_mesh_surface_keeps_a_rimmed_plates_volume_within_25_tets_per_element_volume() {
+    // A 10 x 10 x 1 plate with semicircular rims of radius 0.5, at element size 1.5.
+    let (plate, exact) = (shapes::rimmed_plate(), shapes::rimmed_plate_volume());
+    let l = 1.5;
+    let mesh = |remesh: &RemeshOptions| {
+        let surface = isotropic_remesh(&plate, remesh).expect("remesh").mesh;
+        mesh_bodies(&[("plate".into(), surface)], &tet4(l)).expect("tet mesh").mesh
+    };
+    // The element count of regular tets of edge l filling the plate.
+    let regular = exact / (l.powi(3) / (6.0 * std::f64::consts::SQRT_2));
+    let fine = RemeshOptions {
+        adaptive: Some(AdaptiveSizing { max_error: l / 50.0, min_edge_length: l / 8.0 }),
+        ..RemeshOptions::for_tet_mesh(l)
+    };
+    let uniform = mesh(&RemeshOptions { target_edge_length: Some(l), ..Default::default() });
+    let (coarse, finer) = (mesh(&RemeshOptions::for_tet_mesh(l)), mesh(&fine));
+    eprintln!(
+        "rimmed plate at {l}: {regular:.0} regular tets; uniform surface {} tets, volume {:.2} % off; \
+         tet mesh surface {} tets, {:.2} % off; finely adapted {} tets, {:.2} % off",
+        uniform.n_elements(),
+        100.0 * (uniform.volume() / exact - 1.0),
+        coarse.n_elements(),
+        100.0 * (coarse.volume() / exact - 1.0),
+        finer.n_elements(),
+        100.0 * (finer.volume() / exact - 1.0)
+    );
+    assert!(rel(coarse.volume(), exact) < 0.015, "volume {} of {exact}", coarse.volume());
+    assert!((coarse.n_elements() as f64) < 25.0 * regular, "{} tets", coarse.n_elements());
+    // The fine curvature-adapted surface keeps the volume too, but TetGen grades the interior
+    // from its small triangles.
+    assert!((finer.n_elements() as f64) > 25.0 * regular);
 }

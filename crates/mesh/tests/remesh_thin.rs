@@ -9,7 +9,7 @@ use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::geometry::{hausdorff_sampled, TriangleBvh};
 use medialcad_mesh::remesh::{isotropic_remesh, AdaptiveSizing, RemeshOptions};
 use medialcad_mesh::TriMesh;
-use shapes::{extruded, grid_box};
+use shapes::{extruded, grid_box, rimmed_plate, rimmed_plate_volume};
 
 /// Wall thickness of the shapes.
 const T: f64 = 0.5;
@@ -45,33 +45,6 @@ fn angle_section() -> TriMesh {
 /// A closed wedge 10 mm deep with a 5.7-degree knife edge, 10 mm long.
 fn wedge() -> TriMesh {
     extruded(&[[0.0, 0.0], [10.0, 0.0], [10.0, 1.0]], [7.0, 0.3], 10.0, 0.1)
-}
-
-/// Radius of the rounded rims of [`rimmed_plate`].
-const RIM: f64 = 0.5;
-/// Width (x) and length (y) of [`rimmed_plate`].
-const PLATE: f64 = 10.0;
-
-/// A 10 x 10 plate of thickness 2 `RIM` whose two long edges are semicircular rims of radius
-/// `RIM` (a stadium profile in x-z, 64 segments per rim, extruded along y): the thin rounded
-/// rims of a reconstruction. Its exact volume is [`rimmed_plate_volume`].
-fn rimmed_plate() -> TriMesh {
-    let mut profile = vec![[RIM, 0.0], [PLATE - RIM, 0.0]];
-    let arc = |centre: f64, from: f64| {
-        (1..64).map(move |k| {
-            let t = from + std::f64::consts::PI * k as f64 / 64.0;
-            [centre + RIM * t.cos(), RIM + RIM * t.sin()]
-        })
-    };
-    profile.extend(arc(PLATE - RIM, -std::f64::consts::FRAC_PI_2));
-    profile.extend([[PLATE - RIM, 2.0 * RIM], [RIM, 2.0 * RIM]]);
-    profile.extend(arc(RIM, std::f64::consts::FRAC_PI_2));
-    extruded(&profile, [0.5 * PLATE, RIM], PLATE, 0.2)
-}
-
-/// Volume of the exact (circular) stadium plate.
-fn rimmed_plate_volume() -> f64 {
-    ((PLATE - 2.0 * RIM) * 2.0 * RIM + std::f64::consts::PI * RIM * RIM) * PLATE
 }
 
 /// Remesh `input` at `l` and check: one closed manifold body, no self-intersecting pair (the
@@ -127,7 +100,8 @@ fn curvature_adapted_remeshing_keeps_the_volume_of_thin_rounded_rims() {
     let (input, exact) = (rimmed_plate(), rimmed_plate_volume());
     let l = 1.5;
     let uniform = RemeshOptions { target_edge_length: Some(l), ..Default::default() };
-    let adaptive = RemeshOptions { adaptive: Some(AdaptiveSizing::for_element_size(l)), ..uniform.clone() };
+    let sizing = AdaptiveSizing { max_error: l / 50.0, min_edge_length: l / 8.0 };
+    let adaptive = RemeshOptions { adaptive: Some(sizing), ..uniform.clone() };
     let loss = |out: &TriMesh| (exact - out.signed_volume()) / exact;
     // (The uniform result is not checked further: its chords across the rims are also more
     // than L / 2 from the input.)
@@ -147,4 +121,34 @@ fn curvature_adapted_remeshing_keeps_the_volume_of_thin_rounded_rims() {
     let fine = RemeshOptions { target_edge_length: Some(l / 8.0), ..Default::default() };
     let finest = isotropic_remesh(&input, &fine).expect("remesh").mesh;
     assert!(3 * rounded.triangles.len() < finest.triangles.len());
+}
+
+#[test]
+fn the_tet_mesh_surface_keeps_the_volume_of_thin_rounded_rims_near_the_uniform_size() {
+    let (input, exact) = (rimmed_plate(), rimmed_plate_volume());
+    let l = 1.5;
+    let uniform = RemeshOptions { target_edge_length: Some(l), ..Default::default() };
+    let flat = isotropic_remesh(&input, &uniform).expect("remesh").mesh;
+    let adapted = RemeshOptions { keep_volume: false, ..RemeshOptions::for_tet_mesh(l) };
+    let on_input = assert_clean_remesh_with("rimmed plate, coarse adaptive", &input, &adapted);
+    let out = isotropic_remesh(&input, &RemeshOptions::for_tet_mesh(l)).expect("remesh").mesh;
+    let loss = |m: &TriMesh| (exact - m.signed_volume()) / exact;
+    eprintln!(
+        "rimmed plate at L = {l}: volume loss uniform {:.2} % ({} triangles), adapted {:.2} %, kept {:.2} % ({} triangles)",
+        100.0 * loss(&flat),
+        flat.triangles.len(),
+        100.0 * loss(&on_input),
+        100.0 * loss(&out),
+        out.triangles.len()
+    );
+    // The offset alone gives the volume back that the coarse adapted chords cut off.
+    assert!(loss(&on_input) > 0.02, "the coarse adapted surface keeps the rims: {}", loss(&on_input));
+    assert!(loss(&out).abs() < 0.01, "volume loss {}", loss(&out));
+    assert!(out.triangles.len() <= 3 * flat.triangles.len());
+    let (_, report) = check_and_repair(&out, &RepairOptions::default()).expect("check output");
+    assert!(report.is_closed_manifold() && report.self_intersections.pairs == 0);
+    // The offset moves the surface off the input by a fraction of the adapted chords' error.
+    let (before, after) = (hausdorff_sampled(&input, &on_input, 20_000, 3), hausdorff_sampled(&input, &out, 20_000, 3));
+    eprintln!("Hausdorff max {:.3} mean {:.4}, offset: max {:.3} mean {:.4}", before.max, before.mean, after.max, after.mean);
+    assert!(after.max <= before.max + 0.1 * l, "Hausdorff {} against {}", after.max, before.max);
 }

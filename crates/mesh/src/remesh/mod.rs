@@ -15,6 +15,7 @@ mod relax;
 mod sizing;
 mod split;
 mod target;
+mod volume;
 
 use glam::DVec3;
 
@@ -36,6 +37,11 @@ pub struct RemeshOptions {
     pub feature_angle_deg: f64,
     /// Curvature-adapted edge lengths instead of a uniform L; `None`: uniform.
     pub adaptive: Option<AdaptiveSizing>,
+    /// Finally offset the vertices along their normals so that each triangle's mean deviation
+    /// from the input vanishes (chords across curved parts otherwise lose volume, 11 % on the
+    /// cantilever reconstruction at L = 1.5), at the same triangle count; vertices then lie off
+    /// the input by up to about a sixth of the sagitta of an edge (feature lines stay on it).
+    pub keep_volume: bool,
 }
 
 /// Curvature-adapted sizing (pmp-library's adaptive remeshing, Dunyach et al. 2013): the target
@@ -53,11 +59,28 @@ pub struct AdaptiveSizing {
 }
 
 impl AdaptiveSizing {
-    /// Sizing for an element size `l`: error l / 50 and edges down to l / 8 (the cantilever
-    /// reconstruction at l = 1.5 loses 0.8 % of its volume, against 10.9 % uniform, but its
-    /// quality tet mesh at l has 9 times the tets: 325k against 35k).
+    /// Sizing for a tet mesh at element size `l`: error l / 10 and edges down to l / 2, so that
+    /// the surface, and with it TetGen's interior, stays near the uniform one's size (with
+    /// [`RemeshOptions::keep_volume`]). Finer bounds keep more volume by themselves but cost
+    /// tets: l / 50 and l / 8 keep the cantilever reconstruction at l = 1.5 to 0.8 % with 15
+    /// times the triangles and 5 times the tets of the uniform surface.
     pub fn for_element_size(l: f64) -> Self {
-        Self { max_error: l / 50.0, min_edge_length: l / 8.0 }
+        Self { max_error: l / 10.0, min_edge_length: l / 2.0 }
+    }
+}
+
+impl RemeshOptions {
+    /// The surface for a tet mesh at element size `l`: edge length l, curvature-adapted
+    /// ([`AdaptiveSizing::for_element_size`]) and volume-keeping ([`RemeshOptions::keep_volume`]).
+    /// On the cantilever at l = 1.5 (1.0) the reconstruction loses 0.9 % (0.4 %) of its volume,
+    /// against 10.8 % (4.6 %) uniform, with 1.2 (1.3) times the uniform surface's tets.
+    pub fn for_tet_mesh(l: f64) -> Self {
+        Self {
+            target_edge_length: Some(l),
+            adaptive: Some(AdaptiveSizing::for_element_size(l)),
+            keep_volume: true,
+            ..Self::default()
+        }
     }
 }
 
@@ -68,6 +91,7 @@ impl Default for RemeshOptions {
             iterations: 8,
             feature_angle_deg: 45.0,
             adaptive: None,
+            keep_volume: false,
         }
     }
 }
@@ -179,6 +203,9 @@ pub fn isotropic_remesh_with_progress(
         if !kept {
             break;
         }
+    }
+    if options.keep_volume {
+        guard.run_round(&mut work, |work| volume::offset_for_volume(work, &projector));
     }
     progress.end();
     Ok(Remeshed {

@@ -43,7 +43,7 @@ pub fn tangential_relaxation(mesh: &mut HalfedgeMesh, projector: &Projector) {
 /// Move every live unlocked vertex to the position (and reference normal) given by `target`, all
 /// at once (Jacobi), except where that alone would turn one of its faces too far; then undo
 /// moves that turned faces jointly.
-fn move_guarded(
+pub(super) fn move_guarded(
     mesh: &mut HalfedgeMesh,
     target: impl Fn(&HalfedgeMesh, u32) -> (DVec3, DVec3) + Sync,
 ) {

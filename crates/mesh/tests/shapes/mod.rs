@@ -113,3 +113,30 @@ pub fn extruded(profile: &[[f64; 2]], centre: [f64; 2], length: f64, step: f64) 
     }
     TriMesh::new(positions, triangles)
 }
+
+/// Radius of the rounded rims of [`rimmed_plate`].
+pub const RIM: f64 = 0.5;
+/// Width (x) and length (y) of [`rimmed_plate`].
+pub const PLATE: f64 = 10.0;
+
+/// A 10 x 10 plate of thickness 2 `RIM` whose two long edges are semicircular rims of radius
+/// `RIM` (a stadium profile in x-z, 64 segments per rim, extruded along y): the thin rounded
+/// rims of a reconstruction. Its exact volume is [`rimmed_plate_volume`].
+pub fn rimmed_plate() -> TriMesh {
+    let mut profile = vec![[RIM, 0.0], [PLATE - RIM, 0.0]];
+    let arc = |centre: f64, from: f64| {
+        (1..64).map(move |k| {
+            let t = from + std::f64::consts::PI * k as f64 / 64.0;
+            [centre + RIM * t.cos(), RIM + RIM * t.sin()]
+        })
+    };
+    profile.extend(arc(PLATE - RIM, -std::f64::consts::FRAC_PI_2));
+    profile.extend([[PLATE - RIM, 2.0 * RIM], [RIM, 2.0 * RIM]]);
+    profile.extend(arc(RIM, std::f64::consts::FRAC_PI_2));
+    extruded(&profile, [0.5 * PLATE, RIM], PLATE, 0.2)
+}
+
+/// Volume of the exact (circular) stadium plate.
+pub fn rimmed_plate_volume() -> f64 {
+    ((PLATE - 2.0 * RIM) * 2.0 * RIM + std::f64::consts::PI * RIM * RIM) * PLATE
+}
