@@ -230,11 +230,13 @@ pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip
 
 /// FE of one part at the study's element size: the part is remeshed once to it (so that every
 /// part is meshed at the same resolution; isotropic remeshing keeps a clean closed surface free
-/// of crossings at any edge length), tet-meshed and solved; the results per load case, written
-/// into `out_dir`. A surface TetGen cannot mesh is an error naming the cause.
+/// of crossings at any edge length) by [`RemeshOptions::for_tet_mesh`], curvature-adapted and
+/// volume-keeping, so that rounded rims keep their volume (the cantilever reconstruction lost
+/// 10.8 % at 1.5 mm uniformly, 0.9 % so) at about the uniform surface's tet count; then
+/// tet-meshed and solved; the results per load case, written into `out_dir`. A surface TetGen
+/// cannot mesh is an error naming the cause.
 pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<Vec<CaseResult>, ExploreError> {
-    let remesh = RemeshOptions { target_edge_length: Some(element_size), ..Default::default() };
-    let surface = isotropic_remesh(mesh, &remesh)?.mesh;
+    let surface = isotropic_remesh(mesh, &RemeshOptions::for_tet_mesh(element_size))?.mesh;
     Ok(run_fe(model, &[("design".to_string(), surface)], out_dir, progress)?.cases)
 }
 
