@@ -48,8 +48,8 @@ pub struct PartReport {
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct UnionReport {
     pub part: PartReport,
-    /// Volume of the part joined with the bodies outside the design space, cut off before FE (0
-    /// without clipping).
+    /// Volume of the part joined with the bodies (as given, not moved out) outside the design
+    /// space, cut off before FE (0 without clipping).
     pub clipped_volume: f64,
     /// Pieces of the (clipped) part joined with the bodies.
     pub pieces: usize,
@@ -130,8 +130,15 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
     let union = join(&resolved)?;
     let (joined, clipped_volume) = match clip {
         Some(space) => {
-            let inside = clipped_union(name, &resolved, bodies, space)?;
-            (inside.clone(), union.signed_volume() - inside.signed_volume())
+            let space = crate::boundary::flatten_planes(space);
+            let inside = clipped_union(name, &resolved, bodies, &space)?;
+            // `inside` has the bodies moved out (by about 0.06 mm on the GE bracket, which adds
+            // their area inside the space times that): the clip is measured on the bodies as given.
+            let exact = match bodies.is_empty() {
+                true => inside.signed_volume(),
+                false => boolean_solid(&[(name, &union), ("design space", &space)], OpType::Intersect)?.1.volume(),
+            };
+            (inside, union.signed_volume() - exact)
         }
         None => (union.clone(), 0.0),
     };
@@ -155,7 +162,8 @@ const OUTSET: f64 = 2e-4;
 /// Edges shorter than this fraction of the diagonal are collapsed around the clip.
 const SHORT_EDGE: f64 = 2e-4;
 
-/// The part joined with the bodies and clipped to `space` in one intersection, so that every face
+/// The part joined with the bodies and clipped to `space` (made exactly planar first,
+/// [`crate::boundary::flatten_planes`]) in one intersection, so that every face
 /// of the result on the design-space boundary is a design-space facet: each body (its short edges
 /// collapsed first) is moved out by [`offset_surface`] to between [`OUTSET`] and twice it of the
 /// diagonal, a different distance per body, so that no body face lies on, or on another body's
@@ -172,7 +180,7 @@ fn clipped_union(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], space
         .collect();
     let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, part)).chain(bodies.iter().zip(&moved).map(|((n, _), m)| (n.as_str(), m))).collect();
     let joined = if bodies.is_empty() { part.clone() } else { union_all(&parts)? };
-    let inside = boolean(&[(name, &joined), ("design space", &crate::boundary::flatten_planes(space))], OpType::Intersect)?;
+    let inside = boolean(&[(name, &joined), ("design space", space)], OpType::Intersect)?;
     checked(name, &untangle(collapse_short_edges(&inside, SHORT_EDGE * diagonal)))
 }
 
@@ -202,7 +210,11 @@ pub fn resolve_part(name: &str, part: &TriMesh) -> Result<(TriMesh, PartReport),
         let mesh = exact_weld(&from_gl(&union.get_mesh_gl64(-1)))?;
         let inside = |p: DVec3| p.cmple(hi).all();
         let kept: Vec<[u32; 3]> = mesh.triangles.iter().copied().filter(|t| t.iter().any(|&v| inside(mesh.positions[v as usize]))).collect();
-        checked(name, &TriMesh::new(mesh.positions, kept))?
+        let kept = checked(name, &TriMesh::new(mesh.positions, kept))?;
+        match std::env::var("S6_RESOLVE").as_deref() {
+            Ok("clean") => { let d = (hi - lo).length(); checked(name, &untangle(collapse_short_edges(&kept, SHORT_EDGE * d)))? }
+            _ => kept,
+        }
     } else {
         checked(name, part)?
     };
@@ -222,6 +234,12 @@ pub fn union_all(parts: &[(&str, &TriMesh)]) -> Result<TriMesh, ExploreError> {
 /// manifold go through the robust engine (resolve them first with [`resolve_part`] to have that
 /// reported).
 fn boolean(parts: &[(&str, &TriMesh)], op: OpType) -> Result<TriMesh, ExploreError> {
+    let (what, result) = boolean_solid(parts, op)?;
+    checked(&what, &from_gl(&result.get_mesh_gl64(-1)))
+}
+
+/// The Boolean of [`boolean`] as Manifold's solid, with its description for error messages.
+fn boolean_solid(parts: &[(&str, &TriMesh)], op: OpType) -> Result<(String, Manifold), ExploreError> {
     let q = grid(&parts.iter().map(|(_, m)| *m).collect::<Vec<_>>());
     let solids = parts
         .iter()
@@ -239,7 +257,7 @@ fn boolean(parts: &[(&str, &TriMesh)], op: OpType) -> Result<TriMesh, ExploreErr
     if result.status() != Error::NoError {
         return Err(ExploreError::Input(format!("{what} failed: {:?}", result.status())));
     }
-    checked(&what, &from_gl(&result.get_mesh_gl64(-1)))
+    Ok((what, result))
 }
 
 /// The closed surface moved outward by `distance` along its normals, so that every planar face

@@ -134,7 +134,8 @@ fn grid_box(lo: DVec3, hi: DVec3, n: usize, wobble: f64) -> TriMesh {
 /// GE design-space STL's faces), with a kept pad whose outer face lies on the fitted plane.
 /// Clipped and joined, the solid for FE has no crossing triangle pairs, its top is the
 /// design-space face, and its volume is that of (part ∩ space) ∪ pad = 108 + 25 - 16 = 117
-/// (the pad, moved out by 2e-4 of the diagonal before the clip, adds its side walls' share).
+/// (the pad, moved out by 2e-4 of the diagonal before the clip, adds its side walls' share); the
+/// volume reported clipped off is that of the part above the space.
 #[test]
 fn part_and_pad_clipped_to_a_slightly_curved_face_do_not_cross() {
     let space = grid_box(DVec3::ZERO, DVec3::new(10.0, 10.0, 4.0), 8, 3e-8);
@@ -150,4 +151,7 @@ fn part_and_pad_clipped_to_a_slightly_curved_face_do_not_cross() {
     // 2e-4 of the diagonal (14.7): under 0.1 in volume.
     assert!((v - 117.0).abs() < 0.1, "volume {v}");
     assert!((fe.union.signed_volume() - (144.0 + 25.0 - 16.0)).abs() < 1e-6, "union {}", fe.union.signed_volume());
+    // Clipped off: the part above z = 4, 6 x 6 x 1, measured on the pad as given (the moved-out
+    // pad would make it about 0.03 low).
+    assert!((fe.report.clipped_volume - 36.0).abs() < 1e-5, "clipped {}", fe.report.clipped_volume);
 }
