@@ -7,7 +7,7 @@
 //! the junction runs of different sheets with the same sheet set and matching ends become one
 //! shared chain whose ends are shared nodes.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::DVec3;
 use medialcad_medial::MedialMesh;
@@ -70,6 +70,31 @@ struct Book {
     node_sums: Vec<(DVec3, f64)>,
     /// Per open chain, the runs that lie on it, in the chain's direction.
     chain_runs: Vec<Vec<Vec<DVec3>>>,
+    /// Nodes merged into another one (see [`open_chain`]); pieces of every sheet and chain ends
+    /// are moved onto the end of the merge path ([`Book::resolve`]) once all loops are read.
+    merged: BTreeMap<u32, u32>,
+    /// Nodes on the loops read so far (these are never merged: two nodes of one loop would
+    /// become one and the rim between them would be lost).
+    settled: BTreeSet<u32>,
+}
+
+impl Book {
+    /// The node that `v` was merged into, following merges.
+    fn resolve(&self, v: u32) -> u32 {
+        self.follow(&BTreeMap::new(), v)
+    }
+
+    /// The node that `v` is mapped onto by the current loop's `local` map and the merges.
+    fn follow(&self, local: &BTreeMap<u32, u32>, mut v: u32) -> u32 {
+        // Each map step is taken once at most (a cycle cannot arise: maps end on unmapped nodes).
+        for _ in 0..=local.len() + self.merged.len() {
+            match local.get(&v).or_else(|| self.merged.get(&v)) {
+                Some(&to) => v = to,
+                None => break,
+            }
+        }
+        v
+    }
 }
 
 /// Extracts sheet loops and junction chains; a loop vertex is on a junction with the other
@@ -96,12 +121,22 @@ pub fn extract_curves(medial: &MedialMesh, segmentation: &Segmentation, reach: f
                 })
                 .collect();
             let runs = merge_short_runs(&points, runs_of(&labels), sheet.mean_radius);
-            loops.push(pieces_of(&points, &runs, 2.0 * delta, &mut curves, &mut book));
+            // A node on two loops of one sheet would pinch its domain (the sheet would not mesh).
+            let other_loops: Vec<u32> = loops.iter().flatten().filter_map(|p: &Piece| p.ends).flatten().map(|v| book.resolve(v)).collect();
+            loops.push(pieces_of(&points, &runs, 2.0 * delta, &other_loops, &mut curves, &mut book));
         }
         curves.loops.push(loops);
     }
+    for piece in curves.loops.iter_mut().flatten().flatten() {
+        piece.ends = piece.ends.map(|e| e.map(|v| book.resolve(v)));
+    }
+    for chain in &mut curves.chains {
+        chain.ends = chain.ends.map(|e| e.map(|v| book.resolve(v)));
+    }
     for (node, (sum, count)) in curves.nodes.iter_mut().zip(&book.node_sums) {
-        *node = *sum / *count;
+        if *count > 0.0 {
+            *node = *sum / *count;
+        }
     }
     for (chain, runs) in curves.chains.iter_mut().zip(&book.chain_runs) {
         if !chain.closed {
@@ -181,7 +216,8 @@ const SEPARATE_ALONG: f64 = 1.0;
 /// The node within `tol` of `p` (by its first position) other than those in `taken`, or a new
 /// one; `p` is added to its mean.
 fn node_at(curves: &mut Curves, book: &mut Book, p: DVec3, tol: f64, taken: &[u32]) -> u32 {
-    let i = match (0..curves.nodes.len()).find(|&i| curves.nodes[i].distance(p) <= tol && !taken.contains(&(i as u32))) {
+    let found = (0..curves.nodes.len()).filter(|&i| !book.merged.contains_key(&(i as u32))).find(|&i| curves.nodes[i].distance(p) <= tol && !taken.contains(&(i as u32)));
+    let i = match found {
         Some(i) => i,
         None => {
             curves.nodes.push(p);
@@ -195,8 +231,9 @@ fn node_at(curves: &mut Curves, book: &mut Book, p: DVec3, tol: f64, taken: &[u3
 }
 
 /// Turns a loop's runs into pieces: junction runs (labels of two or more sheets) are matched to
-/// an existing chain with the same sheets and ends within `tol`, or start a new one.
-fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, curves: &mut Curves, book: &mut Book) -> Vec<Piece> {
+/// an existing chain with the same sheets and ends within `tol`, or start a new one; run starts
+/// never fall onto the nodes in `avoid`.
+fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, avoid: &[u32], curves: &mut Curves, book: &mut Book) -> Vec<Piece> {
     let n = points.len();
     if let [run] = runs {
         let kind = if run.label.len() > 1 { closed_chain(points, &run.label, tol, curves, book) } else { PieceKind::Rim };
@@ -204,7 +241,7 @@ fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, curves: &mut Curves, book
     }
     // Run r covers vertices start..start+len and the edge on to the next run's first vertex.
     let mut pieces = Vec::new();
-    let mut remap: BTreeMap<u32, u32> = BTreeMap::new();
+    let mut local: BTreeMap<u32, u32> = BTreeMap::new();
     // Run starts of one loop become one node only when they are neighbours close along it (the
     // short piece between them goes): where the loop passes close by itself (both sides of a
     // narrow neck between junctions) one node would drop the whole rim between, or make the
@@ -218,33 +255,37 @@ fn pieces_of(points: &[DVec3], runs: &[Run], tol: f64, curves: &mut Curves, book
             let piece = if j + 1 == i { Some(&runs[j]) } else if j == 0 && i + 1 == m { Some(r) } else { None };
             piece.is_some_and(|p| run_length(p) <= SEPARATE_ALONG * tol)
         };
-        let taken: Vec<u32> = (0..i).filter(|&j| !mergeable(j)).map(|j| starts[j]).collect();
+        let taken: Vec<u32> = (0..i).filter(|&j| !mergeable(j)).map(|j| book.resolve(starts[j])).chain(avoid.iter().copied()).collect();
         let node = node_at(curves, book, points[r.start], tol, &taken);
         starts.push(node);
     }
     for (i, r) in runs.iter().enumerate() {
         let pts: Vec<DVec3> = (0..=r.len).map(|k| points[(r.start + k) % n]).collect();
-        let (a, b) = (starts[i], starts[(i + 1) % runs.len()]);
-        let kind = if r.label.len() > 1 { open_chain(&pts, &r.label, [a, b], tol, curves, book, &mut remap) } else { PieceKind::Rim };
-        pieces.push(Piece { kind, points: pts, ends: Some([a, b]) });
+        let ends = [starts[i], starts[(i + 1) % runs.len()]].map(|v| book.follow(&local, v));
+        let kind = if r.label.len() > 1 { open_chain(&pts, &r.label, ends, tol, avoid, curves, book, &mut local) } else { PieceKind::Rim };
+        pieces.push(Piece { kind, points: pts, ends: Some(ends) });
     }
     for p in &mut pieces {
-        if let Some(ends) = &mut p.ends {
-            *ends = ends.map(|v| remap.get(&v).copied().unwrap_or(v));
-        }
+        p.ends = p.ends.map(|e| e.map(|v| book.follow(&local, v)));
     }
+    book.settled.extend(pieces.iter().filter_map(|p| p.ends).flatten());
     pieces
 }
 
 /// The open chain with these sheets and end nodes (either direction), created when new. A
 /// chain with the same sheets whose end nodes are both within `tol` or a quarter of its
 /// length of this run's ends is the same junction seen from another sheet: the run's nodes are
-/// then mapped onto the chain's (recorded in `remap`, and moved onto them so later runs find
-/// the chain's nodes first).
-fn open_chain(pts: &[DVec3], sheets: &[u32], ends: [u32; 2], tol: f64, curves: &mut Curves, book: &mut Book, remap: &mut BTreeMap<u32, u32>) -> PieceKind {
+/// then mapped onto the chain's: merged (recorded in `book.merged`, their sums moved onto them)
+/// when no earlier loop uses them, else for this loop only (in `local`). A chain ending on a
+/// node in `avoid` (the sheet's other loops) is not matched.
+#[allow(clippy::too_many_arguments)]
+fn open_chain(pts: &[DVec3], sheets: &[u32], ends: [u32; 2], tol: f64, avoid: &[u32], curves: &mut Curves, book: &mut Book, local: &mut BTreeMap<u32, u32>) -> PieceKind {
     let [a, b] = ends.map(|v| curves.nodes[v as usize]);
     for (c, chain) in curves.chains.iter().enumerate() {
-        let Some([p, q]) = chain.ends.filter(|_| chain.sheets == sheets) else { continue };
+        let Some([p, q]) = chain.ends.filter(|_| chain.sheets == sheets).map(|e| e.map(|v| book.resolve(v))) else { continue };
+        if avoid.contains(&p) || avoid.contains(&q) {
+            continue;
+        }
         let loose = tol.max(0.25 * crate::polyline::length(&chain.points, false));
         let (pp, qp) = (curves.nodes[p as usize], curves.nodes[q as usize]);
         let reversed = if pp.distance(a) <= loose && qp.distance(b) <= loose {
@@ -256,9 +297,14 @@ fn open_chain(pts: &[DVec3], sheets: &[u32], ends: [u32; 2], tol: f64, curves: &
         };
         let (to_a, to_b) = if reversed { (q, p) } else { (p, q) };
         for (from, to) in [(ends[0], to_a), (ends[1], to_b)] {
-            if from != to {
-                remap.insert(from, to);
-                curves.nodes[from as usize] = curves.nodes[to as usize];
+            let from = book.follow(local, from);
+            if from == to {
+                continue;
+            }
+            if book.settled.contains(&from) {
+                local.insert(from, to);
+            } else {
+                book.merged.insert(from, to);
                 let moved = std::mem::take(&mut book.node_sums[from as usize]);
                 book.node_sums[to as usize].0 += moved.0;
                 book.node_sums[to as usize].1 += moved.1;

@@ -81,9 +81,11 @@ pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
 }
 
 /// Removes the faces of `mesh` that span empty space (tube hub fans across a node's arms, faces
-/// bridging a gap): the centroid lies outside `surface` by more than the mean distance of the
-/// corners to it (about their medial radius), so the ball swept there touches no material.
-/// Returns the number of faces removed.
+/// bridging a gap, an edge cutting across a concave notch): the centroid or an edge midpoint
+/// lies outside `surface` by more than the mean distance of the corners to it (about their
+/// medial radius), so the ball swept there overshoots the material. The edge midpoints took
+/// SimJEB 440's balls-to-proposal distance from 4.1 to 2.0 % of the diagonal (a quad across a
+/// lug's notch). Returns the number of faces removed.
 pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     if surface.triangles.is_empty() {
         return 0;
@@ -97,7 +99,9 @@ pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
             let corners: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
             let centroid = corners.iter().sum::<DVec3>() / corners.len() as f64;
             let reach = corners.iter().map(|&c| distance(c)).sum::<f64>() / corners.len() as f64;
-            bvh.contains(centroid) || distance(centroid) <= reach
+            let n = corners.len();
+            let probes = std::iter::once(centroid).chain((0..n).map(|k| 0.5 * (corners[k] + corners[(k + 1) % n])));
+            probes.into_iter().all(|q| bvh.contains(q) || distance(q) <= reach)
         })
         .collect();
     retain_faces(mesh, &alive)

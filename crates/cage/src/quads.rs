@@ -27,11 +27,11 @@ pub struct PlanarQuads {
 /// Meshes the region inside `loops` (closed polygons over `points`, even-odd rule) with
 /// triangles of area at most `max_area` before pairing; `midpoint(a, b)` returns the position of
 /// the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Points that
-/// make the loops cross are left off them first ([`untangle`]). Returns `None` when the loops
+/// make the loops cross are left off them first ([`untangle_loops`]). Returns `None` when the loops
 /// still cannot be triangulated.
 pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
     let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
-    let loops = &untangle(points, loops);
+    let loops = &untangle_loops(points, loops);
     let mut edges = Vec::new();
     for lp in loops {
         for k in 0..lp.len() {
@@ -68,33 +68,49 @@ pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint
 }
 
 /// `loops` without the points that make their segments cross (a coarse loop through a narrow
-/// neck, or two loops close together, crossing in the sheet's plane): while segments cross, the
-/// end point of a crossing pair whose removal leaves the fewest crossings goes (loops keep three
-/// points); the points stay vertices of the triangulation.
-pub fn untangle(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
+/// neck, or two loops close together, crossing in the sheet's plane): while segments cross, of
+/// the end points of the first crossing pair (loops keep three points) and the hole loops in it
+/// (any but the loop of largest area: a bolt hole whose coarse polygon pokes through a coarse
+/// outline), the one whose removal leaves the fewest crossings goes, the one changing the
+/// domain's area least among equals; removed points stay vertices of the triangulation.
+pub fn untangle_loops(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
     let mut loops: Vec<Vec<u32>> = loops.to_vec();
+    let p = |v: u32| points[v as usize];
+    let area = |lp: &Vec<u32>| 0.5 * (0..lp.len()).map(|k| p(lp[k]).perp_dot(p(lp[(k + 1) % lp.len()]))).sum::<f64>().abs();
+    let outer = (0..loops.len()).max_by(|&a, &b| area(&loops[a]).total_cmp(&area(&loops[b])).then(b.cmp(&a)));
     loop {
         let crossings = crossing_segments(points, &loops);
-        let Some(&(first, second)) = crossings.first() else { return loops };
-        let mut best: Option<(usize, usize, usize)> = None;
-        for (l, k) in [first, second].into_iter().flat_map(|(l, k)| [(l, k), (l, (k + 1) % loops[l].len())]) {
-            if loops[l].len() <= 3 {
-                continue;
-            }
+        let Some(&(first, second)) = crossings.first() else { break };
+        // Candidates: (loop, Some(point index)) removes a point, (loop, None) the whole hole.
+        let mut candidates: Vec<(usize, Option<usize>)> = [first, second].into_iter().flat_map(|(l, k)| [(l, Some(k)), (l, Some((k + 1) % loops[l].len()))]).filter(|&(l, _)| loops[l].len() > 3).collect();
+        candidates.extend([first.0, second.0].into_iter().filter(|&l| Some(l) != outer).map(|l| (l, None)));
+        let mut best: Option<(usize, f64, Vec<Vec<u32>>)> = None;
+        for (l, k) in candidates {
             let mut trial = loops.clone();
-            trial[l].remove(k);
+            let cost = match k {
+                Some(k) => {
+                    let lp = &loops[l];
+                    let (a, b, c) = (p(lp[(k + lp.len() - 1) % lp.len()]), p(lp[k]), p(lp[(k + 1) % lp.len()]));
+                    trial[l].remove(k);
+                    0.5 * (b - a).perp_dot(c - a).abs()
+                }
+                None => {
+                    trial[l].clear();
+                    area(&loops[l])
+                }
+            };
             let left = crossing_segments(points, &trial).len();
-            if best.is_none_or(|b| left < b.0) {
-                best = Some((left, l, k));
+            if best.as_ref().is_none_or(|b| (left, cost) < (b.0, b.1)) {
+                best = Some((left, cost, trial));
             }
         }
         match best {
-            Some((left, l, k)) if left < crossings.len() => {
-                loops[l].remove(k);
-            }
-            _ => return loops,
+            Some((left, _, trial)) if left < crossings.len() => loops = trial,
+            _ => break,
         }
     }
+    loops.retain(|lp| !lp.is_empty());
+    loops
 }
 
 /// Pairs of loop segments `((loop, k), (loop, k))` (segment k runs from point k to k + 1) that

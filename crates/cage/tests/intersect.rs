@@ -75,3 +75,26 @@ fn faces_spanning_empty_space_are_dropped() {
     assert_eq!(drop_faces_outside(&mut m, &slabs), 1);
     assert_eq!(m.faces, vec![vec![0, 1, 2, 3]]);
 }
+
+#[test]
+fn faces_whose_edge_spans_a_notch_are_dropped() {
+    // A U of slabs 2 thick: arms x in [0,4] and [8,12] (y in [0,10]) on a base y in [-40,0]. A
+    // quad from arm to arm down into the base has its middle in the base, but its top edge's
+    // midpoint lies in the notch, 2 outside the arms (more than the corners' distance 1 to the
+    // surface): it goes; a quad inside the base stays.
+    let parts = [
+        box_mesh(DVec3::new(0.0, 0.0, -1.0), DVec3::new(4.0, 10.0, 1.0)),
+        box_mesh(DVec3::new(8.0, 0.0, -1.0), DVec3::new(12.0, 10.0, 1.0)),
+        box_mesh(DVec3::new(0.0, -40.0, -1.0), DVec3::new(12.0, 0.0, 1.0)),
+    ];
+    let mut u = TriMesh::default();
+    for part in parts {
+        let n = u.positions.len() as u32;
+        u.positions.extend(part.positions);
+        u.triangles.extend(part.triangles.iter().map(|t| t.map(|v| v + n)));
+    }
+    let p = [(2.0, 8.0), (10.0, 8.0), (10.0, -30.0), (2.0, -30.0), (2.0, -20.0), (10.0, -20.0), (10.0, -10.0), (2.0, -10.0)].map(|(x, y)| DVec3::new(x, y, 0.0));
+    let mut m = mesh(p.to_vec(), vec![vec![0, 3, 2, 1], vec![4, 5, 6, 7]]);
+    assert_eq!(drop_faces_outside(&mut m, &u), 1);
+    assert_eq!(m.faces, vec![vec![4, 5, 6, 7]]);
+}

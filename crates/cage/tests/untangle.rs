@@ -2,7 +2,7 @@
 //! with the crossing point left off the boundary instead of failing.
 
 use glam::DVec2;
-use medialcad_cage::quads::{mesh_domain, untangle};
+use medialcad_cage::quads::{mesh_domain, untangle_loops};
 
 /// The unit square scaled by 10, with a fifth point below its bottom edge visited between the
 /// top right and top left corners: both of its segments cross the bottom edge.
@@ -14,7 +14,7 @@ fn bow_tie() -> (Vec<DVec2>, Vec<Vec<u32>>) {
 #[test]
 fn the_crossing_point_leaves_the_loop_and_the_square_is_meshed() {
     let (points, loops) = bow_tie();
-    assert_eq!(untangle(&points, &loops), vec![vec![0, 1, 2, 4]]);
+    assert_eq!(untangle_loops(&points, &loops), vec![vec![0, 1, 2, 4]]);
     let midpoint = |a: u32, b: u32| 0.5 * (points[a as usize] + points[b as usize]);
     let quads = mesh_domain(&points, &loops, 20.0, &midpoint).expect("the untangled loop meshes");
     let area: f64 = quads
@@ -31,5 +31,35 @@ fn the_crossing_point_leaves_the_loop_and_the_square_is_meshed() {
 #[test]
 fn a_simple_loop_is_left_alone() {
     let points = vec![DVec2::new(0.0, 0.0), DVec2::new(4.0, 0.0), DVec2::new(4.0, 3.0), DVec2::new(0.0, 3.0)];
-    assert_eq!(untangle(&points, &[vec![0, 1, 2, 3]]), vec![vec![0, 1, 2, 3]]);
+    assert_eq!(untangle_loops(&points, &[vec![0, 1, 2, 3]]), vec![vec![0, 1, 2, 3]]);
+}
+
+/// A hole loop whose coarse polygon pokes through the outline of a 10 x 10 square (a bolt hole
+/// near a rim, both sampled coarsely): no single point removal untangles them, so the hole goes
+/// and the whole square is meshed.
+#[test]
+fn a_hole_crossing_the_outline_is_filled() {
+    let points = vec![
+        DVec2::new(0.0, 0.0),
+        DVec2::new(10.0, 0.0),
+        DVec2::new(10.0, 10.0),
+        DVec2::new(0.0, 10.0),
+        DVec2::new(4.0, -1.0),
+        DVec2::new(6.0, -1.0),
+        DVec2::new(6.0, 2.0),
+        DVec2::new(4.0, 2.0),
+    ];
+    let loops = vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]];
+    assert_eq!(untangle_loops(&points, &loops), vec![vec![0, 1, 2, 3]]);
+    let midpoint = |a: u32, b: u32| 0.5 * (points[a as usize] + points[b as usize]);
+    let quads = mesh_domain(&points, &loops, 20.0, &midpoint).expect("the square meshes without the hole");
+    let area: f64 = quads
+        .quads
+        .iter()
+        .map(|q| {
+            let p = q.map(|v| quads.positions[v as usize]);
+            0.5 * ((p[2] - p[0]).perp_dot(p[3] - p[1])).abs()
+        })
+        .sum();
+    assert!((area - 100.0).abs() < 1e-9, "meshed area {area}, the square's is 100");
 }

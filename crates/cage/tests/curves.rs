@@ -1,0 +1,49 @@
+//! Junction nodes of a real TO result (SimJEB 440, `tests/data/simjeb`): when a later sheet's
+//! junction run is matched to an earlier chain, its nodes are mapped onto the chain's without
+//! collapsing nodes that earlier loops use, so every node a loop uses has a position, no rim of
+//! an earlier sheet is shrunk to one node, and no node lies on two loops of one sheet.
+
+mod common;
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+
+use medialcad_cage::curves::extract_curves;
+use medialcad_cage::prune::prune_medial;
+use medialcad_cage::sheets::segment_sheets;
+use medialcad_cage::CageOptions;
+use medialcad_medial::{medial_axis, MedialOptions};
+use medialcad_mesh::check::{check_and_repair, RepairOptions};
+use medialcad_mesh::io::read_tri_mesh;
+use medialcad_mesh::progress::NoProgress;
+use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+
+#[test]
+fn junction_nodes_of_simjeb_440_are_placed_and_keep_loops_apart() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/simjeb/440.obj");
+    let raw = read_tri_mesh(path).expect("read 440");
+    let (repaired, _) = check_and_repair(&raw, &RepairOptions::default()).expect("repair");
+    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
+    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    let options = CageOptions::default();
+    let pruned = prune_medial(&medial, &options.prune);
+    let segmentation = segment_sheets(&pruned, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
+    let curves = extract_curves(&pruned, &segmentation, options.junction_reach);
+    let (lo, hi) = repaired.bbox().expect("bbox");
+    for (s, loops) in curves.loops.iter().enumerate() {
+        let mut seen: BTreeSet<u32> = BTreeSet::new();
+        for (l, lp) in loops.iter().enumerate() {
+            let nodes: BTreeSet<u32> = lp.iter().filter_map(|p| p.ends).flatten().collect();
+            for &v in &nodes {
+                let q = curves.nodes[v as usize];
+                assert!(q.cmpge(lo - 1.0).all() && q.cmple(hi + 1.0).all(), "sheet {s} loop {l}: node {v} at {q} lies outside the proposal's box");
+            }
+            assert!(nodes.is_disjoint(&seen), "sheet {s}: loop {l} shares a node with another loop of the sheet");
+            seen.extend(nodes);
+            for p in lp {
+                let long_rim = p.kind == medialcad_cage::curves::PieceKind::Rim && medialcad_cage::polyline::length(&p.points, false) > 4.0 * segmentation.sheets[s].mean_radius;
+                assert!(!(long_rim && p.ends.is_some_and(|[a, b]| a == b)), "sheet {s} loop {l}: a rim {:.1} long starts and ends on one node", medialcad_cage::polyline::length(&p.points, false));
+            }
+        }
+    }
+}
