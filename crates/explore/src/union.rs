@@ -210,11 +210,7 @@ pub fn resolve_part(name: &str, part: &TriMesh) -> Result<(TriMesh, PartReport),
         let mesh = exact_weld(&from_gl(&union.get_mesh_gl64(-1)))?;
         let inside = |p: DVec3| p.cmple(hi).all();
         let kept: Vec<[u32; 3]> = mesh.triangles.iter().copied().filter(|t| t.iter().any(|&v| inside(mesh.positions[v as usize]))).collect();
-        let kept = checked(name, &TriMesh::new(mesh.positions, kept))?;
-        match std::env::var("S6_RESOLVE").as_deref() {
-            Ok("clean") => { let d = (hi - lo).length(); checked(name, &untangle(collapse_short_edges(&kept, SHORT_EDGE * d)))? }
-            _ => kept,
-        }
+        checked(name, &TriMesh::new(mesh.positions, kept))?
     } else {
         checked(name, part)?
     };
