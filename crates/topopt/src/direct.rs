@@ -20,6 +20,10 @@ use crate::TopoptError;
 /// The system is rebuilt without the void once this fraction of its nodes could be left out.
 pub const REBUILD_FRACTION: f64 = 0.05;
 
+/// Systems with at least this many unknowns are factorized in two halves at once (see
+/// [`crate::halves`]) when rayon has two threads or more.
+pub const SPLIT_MIN_UNKNOWNS: usize = 4000;
+
 /// One reduced system: its nodes, numbering, matrix and factor.
 struct System {
     /// Whether each grid node is in it.
@@ -82,7 +86,10 @@ impl DirectSolver {
             let held: Vec<bool> = (0..self.held.len()).map(|d| self.held[d] || !needed[d / 3]).collect();
             let stiffness = ReducedStiffness::new(self.grid, &held)?;
             let matrix = stiffness.pattern();
-            let factor = MixedCholesky::analyse(&matrix, &stiffness.nested_dissection_order())?;
+            let halves = (stiffness.n_free() >= SPLIT_MIN_UNKNOWNS && rayon::current_num_threads() > 1)
+                .then(|| stiffness.nested_dissection_halves())
+                .flatten();
+            let factor = MixedCholesky::analyse(&matrix, &stiffness.nested_dissection_order(), halves)?;
             self.system = Some(System { nodes: needed, stiffness, matrix, factor });
         }
         self.system.as_mut().ok_or_else(|| TopoptError::Study("no direct system".into()))

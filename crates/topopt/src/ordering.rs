@@ -12,20 +12,26 @@ pub const LEAF_NODES: usize = 8;
 /// A box of nodes [lo, hi) per axis.
 type NodeBox = ([usize; 3], [usize; 3]);
 
+/// The cut of a box: the axis of its longest side and the middle node plane across it, or none
+/// for a leaf box.
+fn cut((lo, hi): NodeBox) -> Option<(usize, usize)> {
+    let size: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k]);
+    let axis = (0..3).max_by_key(|&k| size[k]).unwrap_or(0);
+    let leaf = size.iter().product::<usize>() <= LEAF_NODES || size[axis] < 3;
+    (!leaf).then_some((axis, lo[axis] + size[axis] / 2))
+}
+
 /// The grid's nodes in nested-dissection order.
 pub fn nested_dissection_nodes(grid: &Grid) -> Vec<usize> {
     let mut order = Vec::with_capacity(grid.n_nodes());
     let mut stack: Vec<(NodeBox, bool)> = vec![(([0; 3], grid.node_dims()), false)];
     // Depth-first: a box is pushed back as "expanded" (emit its separator) above its halves.
     while let Some(((lo, hi), expanded)) = stack.pop() {
-        let size: [usize; 3] = std::array::from_fn(|k| hi[k] - lo[k]);
-        let axis = (0..3).max_by_key(|&k| size[k]).unwrap_or(0);
-        let leaf = size.iter().product::<usize>() <= LEAF_NODES || size[axis] < 3;
-        if leaf || expanded {
+        let cut = cut((lo, hi));
+        if cut.is_none() || expanded {
             let (mut slo, mut shi) = (lo, hi);
-            if !leaf {
-                slo[axis] = lo[axis] + size[axis] / 2;
-                shi[axis] = slo[axis] + 1;
+            if let Some((axis, mid)) = cut {
+                (slo[axis], shi[axis]) = (mid, mid + 1);
             }
             for z in slo[2]..shi[2] {
                 for x in slo[0]..shi[0] {
@@ -34,7 +40,7 @@ pub fn nested_dissection_nodes(grid: &Grid) -> Vec<usize> {
             }
             continue;
         }
-        let mid = lo[axis] + size[axis] / 2;
+        let Some((axis, mid)) = cut else { continue };
         let (mut first_hi, mut second_lo) = (hi, lo);
         first_hi[axis] = mid;
         second_lo[axis] = mid + 1;
@@ -43,6 +49,22 @@ pub fn nested_dissection_nodes(grid: &Grid) -> Vec<usize> {
         stack.push(((lo, first_hi), false));
     }
     order
+}
+
+/// The numbers of free rows (`row_of_dof[d]` not `u32::MAX`) in the two halves of the first
+/// cut, which [`nested_dissection_rows`] orders first, then the second, then the separator
+/// (they do not couple); none for a grid too small to cut.
+pub fn nested_dissection_halves(grid: &Grid, row_of_dof: &[u32]) -> Option<[usize; 2]> {
+    let (axis, mid) = cut(([0; 3], grid.node_dims()))?;
+    let mut halves = [0, 0];
+    for d in (0..row_of_dof.len()).filter(|&d| row_of_dof[d] != u32::MAX) {
+        match grid.node_coords(d / 3)[axis].cmp(&mid) {
+            std::cmp::Ordering::Less => halves[0] += 1,
+            std::cmp::Ordering::Greater => halves[1] += 1,
+            std::cmp::Ordering::Equal => {}
+        }
+    }
+    Some(halves)
 }
 
 /// The free rows (`row_of_dof[d]`, `u32::MAX` for a fixed dof) in nested-dissection order of

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use crate::grid::Grid;
 use crate::hex8::{Hex8Stiffness, CORNERS};
-use crate::ordering::nested_dissection_rows;
+use crate::ordering::{nested_dissection_halves, nested_dissection_rows};
 use crate::TopoptError;
 
 /// Nodes handled per rayon task.
@@ -81,6 +81,12 @@ impl ReducedStiffness {
     /// analysis.
     pub fn nested_dissection_order(&self) -> Vec<u32> {
         nested_dissection_rows(&self.grid, &self.row_of_dof)
+    }
+
+    /// The numbers of rows in the two halves that begin the nested-dissection order (see
+    /// [`nested_dissection_halves`]).
+    pub fn nested_dissection_halves(&self) -> Option<[usize; 2]> {
+        nested_dissection_halves(&self.grid, &self.row_of_dof)
     }
 
     /// The reduced matrix's pattern with zero values.

@@ -89,7 +89,7 @@ fn cantilever_with_tip_skew(skew: f64) -> SimpProblem {
 /// solver): `cargo test --release -p medialcad-topopt --test cantilever -- --ignored`. The OC
 /// steps are those of top3d, but the y-symmetric problem leaves its symmetric saddle by
 /// round-off, so whether tolx is reached by 200 iterations depends on round-off (with the f64
-/// factor it was not, change 0.010-0.03; with the refined f32 factor it is, at 157); the next
+/// factor it was not, change 0.010-0.03; with the refined f32 factors it is, at 149 to 159); the next
 /// test breaks the symmetry by a small skew.
 #[test]
 #[ignore = "full 60x4x20 optimization, 15-30 s; the reduced test below always runs"]
@@ -97,16 +97,18 @@ fn top3d_cantilever_matches_reference() {
     check_against_reference(&cantilever());
 }
 
-/// The same with the y symmetry broken by a relative 1e-8 on one tip load: the OC loop then
-/// leaves the symmetric saddle early and stops at tolx within 200 iterations (144 here).
-/// Whether it does is sensitive to round-off: with the AMD-ordered factor a skew of 1e-11 (the
-/// round-off asymmetry of the reference runs after one iteration, see setup.json) sufficed (134
-/// iterations); with the nested-dissection order 1e-11, 1e-10 and 1e-6 end at 200 iterations
-/// with the change near 0.011, all still within the reference checks.
+/// The same with the y symmetry broken by a relative 1e-4 on one tip load: the OC loop then
+/// leaves the symmetric saddle early and stops at tolx within 200 iterations (141 here). The
+/// skew is well above the solver's round-off (CG to a relative residual of 1e-8), so the run
+/// does not depend on it: the factor of the two nested-dissection halves and the whole-matrix
+/// factor (RAYON_NUM_THREADS=1) give the same 141 iterations and compliance 2403.22, as they do
+/// at skews 3e-4 (123) and 1e-3 (152). At skews of 1e-8 to 1e-5, whether tolx is reached by 200
+/// iterations depends on round-off (1e-8: 144 iterations with the whole factor, unconverged at
+/// 200 with the halves; 1e-5 and 1e-6 unconverged).
 #[test]
 #[ignore = "full 60x4x20 optimization, 15-30 s"]
 fn top3d_cantilever_converges_once_symmetry_is_broken() {
-    let result = check_against_reference(&cantilever_with_tip_skew(1e-8));
+    let result = check_against_reference(&cantilever_with_tip_skew(1e-4));
     assert!(result.converged, "{} iterations", result.history.len());
 }
 

@@ -1,5 +1,6 @@
-//! The direct solver: the f32 factor refined by CG (Buttari et al. 2008) meets the f64 residual
-//! target on a high-contrast SIMP stiffness and gives the compliance of an f64 factor, and the
+//! The direct solver: the f32 factor (whole, or of the two halves of the first nested-dissection
+//! cut) refined by CG (Buttari et al. 2008) meets the f64 residual target on a high-contrast
+//! SIMP stiffness and gives the compliance of an f64 factor, and the
 //! void's nodes left out of the system stiffen it by no more than 1e-4 of the compliance (a
 //! tenth of the 0.1 % allowed; the Emin springs they remove are 1e-9 of E0) and come back when
 //! their elements regain stiffness.
@@ -17,12 +18,17 @@ const EMIN: f64 = 1e-9;
 /// A 16 x 4 x 6 grid clamped at x = 0 with a unit load down at the tip (16, 2, 0) and one
 /// sideways at (16, 4, 6).
 fn cantilever() -> (Grid, Vec<bool>, Vec<Vec<f64>>) {
-    let grid = Grid { nelx: 16, nely: 4, nelz: 6, h: 1.0, origin: DVec3::ZERO };
+    cantilever_of_length(16)
+}
+
+/// [`cantilever`] with `nelx` elements along x (the loads at x = `nelx`).
+fn cantilever_of_length(nelx: usize) -> (Grid, Vec<bool>, Vec<Vec<f64>>) {
+    let grid = Grid { nelx, nely: 4, nelz: 6, h: 1.0, origin: DVec3::ZERO };
     let fixed = (0..3 * grid.n_nodes()).map(|d| grid.node_coords(d / 3)[0] == 0).collect();
     let mut f = vec![0.0; 3 * grid.n_nodes()];
-    f[3 * grid.node([16, 2, 0]) + 2] = -1.0;
+    f[3 * grid.node([nelx, 2, 0]) + 2] = -1.0;
     let mut g = vec![0.0; 3 * grid.n_nodes()];
-    g[3 * grid.node([16, 4, 6]) + 1] = 1.0;
+    g[3 * grid.node([nelx, 4, 6]) + 1] = 1.0;
     (grid, fixed, vec![f, g])
 }
 
@@ -45,13 +51,28 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn single_precision_factor_refined_to_double_accuracy() {
-    let (grid, fixed, loads) = cantilever();
+    refined_to_double_accuracy(16, false);
+}
+
+/// The same with the f32 factors of the two halves of the first nested-dissection cut and the
+/// dense factor of their separator's Schur complement.
+#[test]
+fn halves_factor_refined_to_double_accuracy() {
+    refined_to_double_accuracy(40, true);
+}
+
+/// The f32 factor (of the halves, with `split`) of a high-contrast stiffness on the cantilever
+/// of length `nelx`, refined by CG, meets the residual 1e-10 and the f64 factor's compliance.
+fn refined_to_double_accuracy(nelx: usize, split: bool) {
+    let (grid, fixed, loads) = cantilever_of_length(nelx);
     let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
     let system = ReducedStiffness::new(grid, &fixed).unwrap();
     let k = system.assemble(&ke, &moduli(&grid, |_| false));
-    let mut factor = MixedCholesky::analyse(&k, &system.nested_dissection_order()).unwrap();
+    let halves = split.then(|| system.nested_dissection_halves().unwrap());
+    let mut factor = MixedCholesky::analyse(&k, &system.nested_dissection_order(), halves).unwrap();
     factor.factorize(&k).unwrap();
     assert!(factor.is_single());
+    assert_eq!(factor.is_split(), split);
     let (f, g) = (system.restrict(&loads[0]), system.restrict(&loads[1]));
     let b: Vec<f64> = f.iter().zip(&g).flat_map(|(a, b)| [*a, *b]).collect();
     let mut x = vec![0.0; b.len()];

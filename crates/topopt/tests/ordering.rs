@@ -29,6 +29,32 @@ fn nested_dissection_visits_every_node_once() {
     }
 }
 
+/// The two halves that begin the order do not couple: no stiffness entry joins a row of the
+/// first with a row of the second, and the separator after them is one node plane.
+#[test]
+fn nested_dissection_halves_do_not_couple() {
+    for g in [grid(60, 4, 20), grid(7, 6, 3), grid(5, 9, 12)] {
+        let system = ReducedStiffness::new(g, &clamped(&g)).unwrap();
+        let [h0, h1] = system.nested_dissection_halves().unwrap();
+        let k = system.pattern();
+        let mut position = vec![0; k.n_rows];
+        for (i, &r) in system.nested_dissection_order().iter().enumerate() {
+            position[r as usize] = i;
+        }
+        let half = |r: usize| if position[r] < h0 { 0 } else if position[r] < h0 + h1 { 1 } else { 2 };
+        for r in 0..k.n_rows {
+            for &c in k.row(r).0 {
+                assert!(half(r) + half(c as usize) != 1, "{g:?}: rows {r} and {c} join the halves");
+            }
+        }
+        let separator = k.n_rows - h0 - h1;
+        let longest = g.node_dims().into_iter().max().unwrap();
+        let plane = 3 * g.n_nodes() / longest;
+        assert!(h0 > 0 && h1 > 0 && separator > 0 && separator <= plane, "{g:?}: halves {h0}, {h1}, separator {separator}");
+    }
+    assert_eq!(ReducedStiffness::new(grid(1, 1, 1), &clamped(&grid(1, 1, 1))).unwrap().nested_dissection_halves(), None);
+}
+
 #[test]
 fn nested_dissection_fills_less_than_minimum_degree() {
     let g = grid(60, 4, 20);
