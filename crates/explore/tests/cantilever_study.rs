@@ -82,7 +82,7 @@ fn a_body_inside_the_part_is_not_joined_and_one_outside_is() {
 }
 
 #[test]
-#[ignore = "long (about 7 minutes at load 5-7, not CI time), and issue 6 acceptance not met yet: the chord ends now lie flat on the wall and the reconstruction's k ratio is 1.005 (was 1.060), but the evaluation FE (tet4 at 1.5 mm) ranks designs unlike the table's Tet10 at 1 mm, so the optimized design scores 1.015 there"]
+#[ignore = "long (the whole README study, 152 s at load 4-5; not CI time); passes since the cage quads no longer fold, plates the part fills are not joined, the FE surface keeps the rims' volume and the evaluations use Tet4 at 1 mm (reconstruction k ratio 0.991, optimized 0.982, 0 % outside)"]
 fn cantilever_study_optimized_k_ratio_at_most_one_inside_the_box() {
     let study = load_study(&repo().join("studies/cantilever.toml")).expect("study");
     let out = repo().join("target/study-tests/cantilever");
