@@ -222,10 +222,15 @@ const FILLED_SAMPLES: usize = 20_000;
 /// ([`FILLED_BODY`]), and the names of those it fills.
 pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>) -> Result<(FeSolid, Vec<String>), ExploreError> {
     let inside = if bodies.is_empty() { None } else { Some(SpaceShape::Surface(TriangleBvh::new(part))) };
-    let (filled, joined): (Vec<&(String, TriMesh)>, Vec<&(String, TriMesh)>) =
-        bodies.iter().partition(|(_, body)| inside.as_ref().is_some_and(|shape| containment(body, shape, FILLED_SAMPLES).outside_fraction <= FILLED_BODY));
-    let joined: Vec<(String, TriMesh)> = joined.into_iter().cloned().collect();
-    Ok((fe_solid(name, part, &joined, clip)?, filled.into_iter().map(|(n, _)| n.clone()).collect()))
+    let (mut filled, mut joined) = (Vec::new(), Vec::new());
+    for (body_name, body) in bodies {
+        if inside.as_ref().is_some_and(|shape| containment(body, shape, FILLED_SAMPLES).outside_fraction <= FILLED_BODY) {
+            filled.push(body_name.clone());
+        } else {
+            joined.push((body_name.clone(), body.clone()));
+        }
+    }
+    Ok((fe_solid(name, part, &joined, clip)?, filled))
 }
 
 /// FE of one part at the study's element size: the part is remeshed once to it (so that every
