@@ -11,8 +11,8 @@ runs; the load average before each run is recorded. Writes reports/bench_topopt.
 pytopo3d runs with its defaults on the same grid (its own filter, which misses neighbours, so it
 stops after fewer iterations: compare the time per iteration); medialcad runs
 studies/cantilever_top3d.toml (top3d's filter, OC, direct solver: nested-dissection Cholesky
-in f32 refined by CG to the f64 residual target, refactorized every iteration, the nodes of
-void elements left out). The 1M-element row's peak memory is the largest resident set of
+in f32, the two halves of its first cut factorized at the same time, refined by CG to the f64
+residual target, refactorized every iteration, the nodes of void elements left out). The 1M-element row's peak memory is the largest resident set of
 the child processes (getrusage), i.e. that run's.
 """
 
@@ -98,9 +98,9 @@ def main():
         for code, runs in (("medialcad", ours), ("pytopo3d 0.3.0 (stock)", theirs)):
             per_it = statistics.median(r[0] / r[1] for r in runs)
             rows.append({
-                "case": "top3d cantilever 60x4x20 (14,400 elements)",
+                "case": "top3d cantilever 60x4x20 (4,800 elements)",
                 "code": code,
-                "elements": 14400,
+                "elements": 60 * 4 * 20,
                 "iterations": statistics.median(r[1] for r in runs),
                 "total_s": round(statistics.median(r[0] for r in runs), 2),
                 "per_iteration_s": round(per_it, 4),
@@ -108,9 +108,10 @@ def main():
             })
         speedup = rows[1]["per_iteration_s"] / rows[0]["per_iteration_s"]
         rows[0]["notes"] = (
-            f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x); nested-dissection Cholesky in f32 "
-            "refined by CG to residual 1e-8, refactorized per iteration, void nodes left out (symbolic analysis "
-            "per rebuild); wall time including start-up and output"
+            f"time per iteration {speedup:.1f}x faster than pytopo3d (target 10x); nested-dissection Cholesky in f32, "
+            "its two halves factorized at once and the separator's Schur complement densely, refined by CG to "
+            "residual 1e-8 from the previous displacements, refactorized per iteration, void nodes left out "
+            "(symbolic analysis per rebuild); wall time including start-up and output"
         )
         rows[1]["notes"] = "stock filter (misses neighbours), scipy/pypardiso direct solve"
         big = tmp / "big.toml"
