@@ -39,7 +39,7 @@ use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::progress::Progress;
 use medialcad_mesh::{PolyMesh, TriMesh};
 
-use crate::curves::extract_curves;
+use crate::curves::{extract_curves, Curves};
 use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
 use crate::slab::{mid_surface, split_rims_at_faces, untangle, SlabOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
@@ -50,7 +50,7 @@ use crate::intersect::{drop_crossing_faces, drop_faces_outside};
 use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
-use crate::sheets::segment_sheets;
+use crate::sheets::{segment_sheets, Segmentation};
 use crate::tubes::{least_variance_direction, skeleton, strips};
 use crate::types::RimHint;
 use crate::{Cage, CageError};
@@ -169,17 +169,34 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         CageSize::EdgeLength(_) => None,
         CageSize::Faces(n) => Some(n),
     };
-    let finish = |(mesh, groups): (PolyMesh, Vec<u32>)| repaired_and_joined(mesh, groups, &pruned, surface, options);
+    // Lone-ball tube branches (see [`add_tubes`]) are left out when no cage with them fits the
+    // budget (SimJEB 252, whose coarse medial axis has three lone balls: 54 faces for 40).
+    let fits = |cages: &[Cage]| budget.is_none_or(|n| cages.iter().any(|c| c.mesh.faces.len() <= n));
+    let mut cages = path_cages(&pruned, &segmentation, &curves, surface, options, budget, true, progress)?;
+    if !fits(&cages) {
+        cages = path_cages(&pruned, &segmentation, &curves, surface, options, budget, false, progress)?;
+    }
+    if cages.is_empty() {
+        return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
+    }
+    choose(cages, surface, budget, progress)
+}
+
+/// The cages of the two paths (the sheet path's first, see the module docs), each rebuilt
+/// coarser until it fits `budget`; `lone` adds the lone-ball tube branches.
+#[allow(clippy::too_many_arguments)]
+fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves, surface: &TriMesh, options: &CageOptions, budget: Option<usize>, lone: bool, progress: &dyn Progress) -> Result<Vec<Cage>, CageError> {
+    let finish = |(mesh, groups): (PolyMesh, Vec<u32>)| repaired_and_joined(mesh, groups, pruned, surface, options);
     // The sheet path, coarsened until the whole cage (tube strips and bridges, whose segment
     // lengths follow the quad edge, included) fits the budget.
     let mut sized = options.clone();
     let (mut sheet_cage, mut edge);
     let mut attempts = 0;
     loop {
-        let (path, e) = sheet_quads(&pruned, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
+        let (path, e) = sheet_quads(pruned, segmentation, curves, surface.triangles.len(), &sized, progress)?;
         let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
         edge = e;
-        sheet_cage = finish(with_tubes(&pruned, &kept, path.mesh, path.groups, edge, options))?;
+        sheet_cage = finish(with_tubes(pruned, &kept, path.mesh, path.groups, edge, lone, options))?;
         let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
         match budget {
             Some(n) if faces > n && attempts < BUDGET_ATTEMPTS => sized.size = CageSize::EdgeLength(edge * coarsening(faces, n)),
@@ -191,7 +208,7 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     let all: Vec<[u32; 3]> = segmentation.sheets.iter().flat_map(|s| s.triangles.iter().copied()).collect();
     if !all.is_empty() {
         progress.begin("simplify (Q-MAT)", None);
-        let (tubes, tube_groups) = with_tubes(&pruned, &all, PolyMesh::default(), Vec::new(), edge, options);
+        let (tubes, tube_groups) = with_tubes(pruned, &all, PolyMesh::default(), Vec::new(), edge, lone, options);
         let sheets = MedialMesh { faces: all.clone(), ..pruned.clone() };
         let target = budget.or(cages.first().map(|c| c.mesh.faces.len()));
         let mut sheet_budget = target.unwrap_or(1).saturating_sub(tubes.faces.len()).max(1);
@@ -214,10 +231,7 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         }
         progress.end();
     }
-    if cages.is_empty() {
-        return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
-    }
-    choose(cages, surface, budget, progress)
+    Ok(cages)
 }
 
 /// Rebuilds of a path to fit the face budget (the count after repair and bridges is known only
@@ -304,10 +318,11 @@ fn choose(mut cages: Vec<Cage>, surface: &TriMesh, budget: Option<usize>, progre
 }
 
 /// `mesh` with the tube strips of the balls outside `sheet_triangles` appended.
-fn with_tubes(pruned: &MedialMesh, sheet_triangles: &[[u32; 3]], mut mesh: PolyMesh, mut groups: Vec<u32>, edge: f64, options: &CageOptions) -> (PolyMesh, Vec<u32>) {
+#[allow(clippy::too_many_arguments)]
+fn with_tubes(pruned: &MedialMesh, sheet_triangles: &[[u32; 3]], mut mesh: PolyMesh, mut groups: Vec<u32>, edge: f64, lone: bool, options: &CageOptions) -> (PolyMesh, Vec<u32>) {
     let mut tubes = PolyMesh::default();
     let mut tube_groups = Vec::new();
-    add_tubes(pruned, sheet_triangles, edge, options, &mut tubes, &mut tube_groups);
+    add_tubes(pruned, sheet_triangles, edge, lone, options, &mut tubes, &mut tube_groups);
     append(&mut mesh, &mut groups, tubes, tube_groups);
     (mesh, groups)
 }
@@ -324,18 +339,36 @@ fn append(mesh: &mut PolyMesh, groups: &mut Vec<u32>, other: PolyMesh, other_gro
 
 /// Adds the tube strips (see [`crate::tubes`]) of the pruned balls that lie outside every
 /// sheet (no sheet triangle uses them and none is within one radius), groups `tube0`, `tube1`, ...
-fn add_tubes(medial: &MedialMesh, sheet_triangles: &[[u32; 3]], edge: f64, options: &CageOptions, mesh: &mut PolyMesh, groups: &mut Vec<u32>) {
+fn add_tubes(medial: &MedialMesh, sheet_triangles: &[[u32; 3]], edge: f64, lone: bool, options: &CageOptions, mesh: &mut PolyMesh, groups: &mut Vec<u32>) {
     let mut in_sheet = vec![false; medial.len()];
     sheet_triangles.iter().flatten().for_each(|&v| in_sheet[v as usize] = true);
     let bvh = (!sheet_triangles.is_empty()).then(|| TriangleBvh::new(&TriMesh::new(medial.centres.clone(), sheet_triangles.to_vec())));
     let strict = covered_vertices(medial, &PruneOptions { scale: options.tube_prune_scale, ..options.prune.clone() });
-    let free: Vec<usize> = (0..medial.len())
-        .filter(|&v| !in_sheet[v] && !strict[v])
-        .filter(|&v| bvh.as_ref().and_then(|b| b.closest_point(medial.centres[v])).is_none_or(|h| h.distance_squared > medial.radii[v].powi(2)))
+    let off_sheets: Vec<bool> = (0..medial.len())
+        .map(|v| !in_sheet[v] && bvh.as_ref().and_then(|b| b.closest_point(medial.centres[v])).is_none_or(|h| h.distance_squared > medial.radii[v].powi(2)))
         .collect();
+    let free: Vec<usize> = (0..medial.len()).filter(|&v| off_sheets[v] && !strict[v]).collect();
     let centres: Vec<DVec3> = free.iter().map(|&v| medial.centres[v]).collect();
     let radii: Vec<f64> = free.iter().map(|&v| medial.radii[v]).collect();
-    let skel = skeleton(&centres, &radii, options.tube_cover, options.tube_min_spur);
+    let mut skel = skeleton(&centres, &radii, options.tube_cover, options.tube_min_spur);
+    // A member whose tube balls thin out to one lone ball (a short lug, a fin) spans the
+    // connected medial fragment off the sheets around it, strict pruning ignored; with `lone`, a
+    // lone ball (a bump next to a sheet; SimJEB 40's proposal-to-balls distance 3.1 -> 2.6 % of
+    // the diagonal) runs to the nearest sheet point within `join.max_gap` of its radii.
+    let neighbours = medial_neighbours(medial);
+    for (sample, input) in skel.isolated.clone() {
+        let v = free[input as usize];
+        let fragment: Vec<(DVec3, f64)> = connected(&neighbours, v, &off_sheets).into_iter().map(|u| (medial.centres[u], medial.radii[u])).collect();
+        if skel.add_isolated(sample, &fragment) {
+            continue;
+        }
+        let Some(hit) = bvh.as_ref().filter(|_| lone).and_then(|b| b.closest_point(medial.centres[v])) else { continue };
+        if hit.distance_squared.sqrt() <= options.join.max_gap * medial.radii[v] {
+            let corners = sheet_triangles[hit.triangle as usize].map(|u| medial.radii[u as usize]);
+            let radius = hit.barycentric.dot(DVec3::from_array(corners));
+            skel.add_branch_to(sample, hit.point, radius);
+        }
+    }
     if skel.branches.is_empty() {
         return;
     }
@@ -358,4 +391,29 @@ fn add_tubes(medial: &MedialMesh, sheet_triangles: &[[u32; 3]], edge: f64, optio
     }
     mesh.face_group.extend(owner.iter().map(|&b| group_of(b)));
     mesh.faces.extend(faces);
+}
+
+/// Per medial vertex, its neighbours over the medial edges.
+fn medial_neighbours(medial: &MedialMesh) -> Vec<Vec<u32>> {
+    let mut around = vec![Vec::new(); medial.len()];
+    for &[a, b] in &medial.edges {
+        around[a as usize].push(b);
+        around[b as usize].push(a);
+    }
+    around
+}
+
+/// The vertices reachable from `start` over `neighbours` through vertices flagged in `allowed`
+/// (breadth first, ascending).
+fn connected(neighbours: &[Vec<u32>], start: usize, allowed: &[bool]) -> Vec<usize> {
+    let mut seen = std::collections::BTreeSet::from([start]);
+    let mut queue = std::collections::VecDeque::from([start]);
+    while let Some(v) = queue.pop_front() {
+        for &u in &neighbours[v] {
+            if allowed[u as usize] && seen.insert(u as usize) {
+                queue.push_back(u as usize);
+            }
+        }
+    }
+    seen.into_iter().collect()
 }

@@ -16,6 +16,9 @@ pub struct Skeleton {
     pub centres: Vec<DVec3>,
     pub radii: Vec<f64>,
     pub branches: Vec<Vec<u32>>,
+    /// The samples that overlap no other kept ball, as indices into the input balls (see
+    /// [`Skeleton::add_isolated`]).
+    pub isolated: Vec<(u32, u32)>,
 }
 
 /// Greedy ball cover of `(centres, radii)`: balls by decreasing radius, each dropping the
@@ -66,9 +69,40 @@ pub fn skeleton(centres: &[DVec3], radii: &[f64], cover: f64, min_spur: f64) -> 
             }
         }
     }
+    let isolated: Vec<(u32, u32)> = (0..m).filter(|&i| adj[i].is_empty()).map(|i| (i as u32, kept[i] as u32)).collect();
     prune_spurs(&c, &r, &mut adj, min_spur);
-    let branches = split_branches(&adj);
-    Skeleton { centres: c, radii: r, branches }
+    Skeleton { branches: split_branches(&adj), centres: c, radii: r, isolated }
+}
+
+impl Skeleton {
+    /// A branch through the isolated sample `i` (a member whose axis the cover reduced to one
+    /// ball, e.g. a short lug) from end to end of the balls of its fragment `covered` along their
+    /// direction of largest variance, the end samples being the extreme balls; nothing when they
+    /// reach less than half the sample's radius either way (a lone ball); returns whether a
+    /// branch was added.
+    pub fn add_isolated(&mut self, i: u32, covered: &[(DVec3, f64)]) -> bool {
+        let points: Vec<DVec3> = covered.iter().map(|b| b.0).collect();
+        let axis = largest_variance_direction(&points);
+        let centre = self.centres[i as usize];
+        let along = |b: &(DVec3, f64)| (b.0 - centre).dot(axis);
+        let (Some(lo), Some(hi)) = (covered.iter().min_by(|a, b| along(a).total_cmp(&along(b))), covered.iter().max_by(|a, b| along(a).total_cmp(&along(b)))) else { return false };
+        let half = 0.5 * self.radii[i as usize];
+        if along(lo) > -half || along(hi) < half {
+            return false;
+        }
+        let first = self.centres.len() as u32;
+        self.centres.extend([lo.0, hi.0]);
+        self.radii.extend([lo.1, hi.1]);
+        self.branches.push(vec![first, i, first + 1]);
+        true
+    }
+
+    /// A branch from sample `i` to a new sample, the ball `(centre, radius)`.
+    pub fn add_branch_to(&mut self, i: u32, centre: DVec3, radius: f64) {
+        self.centres.push(centre);
+        self.radii.push(radius);
+        self.branches.push(vec![i, (self.centres.len() - 1) as u32]);
+    }
 }
 
 /// Removes leaf paths shorter than `min_spur` times the radius at their junction, repeatedly.
@@ -145,17 +179,33 @@ fn split_branches(adj: &[Vec<u32>]) -> Vec<Vec<u32>> {
 
 /// Direction of least variance of points (inverse power iteration on the covariance, shifted).
 pub fn least_variance_direction(points: &[DVec3]) -> DVec3 {
+    let cov = covariance(points);
+    let shift = cov.col(0).x + cov.col(1).y + cov.col(2).z;
+    power_iteration(glam::DMat3::from_diagonal(DVec3::splat(shift)) - cov)
+}
+
+/// Direction of largest variance of points (power iteration on the covariance).
+pub fn largest_variance_direction(points: &[DVec3]) -> DVec3 {
+    power_iteration(covariance(points))
+}
+
+/// Covariance matrix of points about their mean.
+fn covariance(points: &[DVec3]) -> glam::DMat3 {
     let mean = points.iter().sum::<DVec3>() / points.len().max(1) as f64;
     let mut cov = glam::DMat3::ZERO;
     for p in points {
         let d = *p - mean;
         cov += glam::DMat3::from_cols(d * d.x, d * d.y, d * d.z);
     }
-    let shift = cov.col(0).x + cov.col(1).y + cov.col(2).z;
-    let flipped = glam::DMat3::from_diagonal(DVec3::splat(shift)) - cov;
+    cov
+}
+
+/// The dominant eigenvector of a positive semi-definite matrix (100 power steps from a fixed
+/// start; +z for the zero matrix).
+fn power_iteration(m: glam::DMat3) -> DVec3 {
     let mut v = DVec3::new(0.3, 0.5, 0.8).normalize();
     for _ in 0..100 {
-        v = (flipped * v).normalize_or_zero();
+        v = (m * v).normalize_or_zero();
         if v == DVec3::ZERO {
             return DVec3::Z;
         }
