@@ -152,3 +152,31 @@ fn the_tet_mesh_surface_keeps_the_volume_of_thin_rounded_rims_near_the_uniform_s
     eprintln!("Hausdorff max {:.3} mean {:.4}, offset: max {:.3} mean {:.4}", before.max, before.mean, after.max, after.mean);
     assert!(after.max <= before.max + 0.1 * l, "Hausdorff {} against {}", after.max, before.max);
 }
+
+/// `mesh` with triangle `t` split at a point just beyond its first edge, away from its third
+/// corner (by 1e-4 of the edge): a needle triangle on that edge folds over the neighbour, as
+/// the slivers a Boolean union leaves do, too thin for the input check to count.
+fn with_folded_needle(mesh: &TriMesh, t: usize) -> TriMesh {
+    let [p, q, r] = mesh.triangles[t];
+    let [a, b, c] = [p, q, r].map(|i| mesh.positions[i as usize]);
+    let mid = 0.5 * (a + b);
+    let m = mid + (mid - c).normalize() * 1e-4 * a.distance(b);
+    let mut out = mesh.clone();
+    out.positions.push(m);
+    let v = (out.positions.len() - 1) as u32;
+    out.triangles[t] = [p, q, v];
+    out.triangles.extend([[q, r, v], [r, p, v]]);
+    out
+}
+
+#[test]
+fn a_needle_fold_in_the_input_does_not_switch_the_crossing_guard_off() {
+    for (name, shape) in [("angle section", angle_section()), ("bent plate", bent_plate())] {
+        let input = with_folded_needle(&shape, shape.triangles.len() / 2);
+        let (_, before) = check_and_repair(&input, &RepairOptions::default()).expect("check input");
+        assert!(before.is_closed_manifold() && before.self_intersections.pairs == 0, "{name}: input");
+        let out = isotropic_remesh(&input, &RemeshOptions { target_edge_length: Some(3.0), ..Default::default() }).expect("remesh").mesh;
+        let (_, after) = check_and_repair(&out, &RepairOptions::default()).expect("check output");
+        assert_eq!(after.self_intersections.pairs, 0, "{name}: {:?}", after.self_intersections.example);
+    }
+}

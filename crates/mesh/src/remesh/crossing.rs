@@ -1,6 +1,8 @@
 //! The global safeguard against self-intersections: a remeshing round whose result has crossing
 //! triangles is redone from its start with the vertices around the crossings frozen, so a
-//! surface free of crossings stays so through every round.
+//! surface free of crossings stays so through every round, and one with crossings gains none.
+
+use std::collections::HashSet;
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -14,18 +16,17 @@ use crate::TriMesh;
 /// Redos of a round, the frozen radius doubling each time, before the round is skipped.
 const MAX_REDOS: usize = 6;
 
+/// A crossing pair by the bit patterns of its corners, the triangles in a fixed order.
+type PairKey = [[u64; 9]; 2];
+
 /// The crossing test of [`crate::check::check_and_repair`] (its plane and touch tolerances for
-/// a mesh of bounding-box diagonal `diagonal`), applied to remeshing rounds.
+/// a mesh of bounding-box diagonal `diagonal`) plus folds around a vertex, applied to remeshing
+/// rounds.
 pub struct CrossingGuard {
     eps: f64,
     touch: f64,
     /// Radius first frozen around a crossing (the target edge length).
     radius: f64,
-    /// Whether the surface at the start of the next round is known to be free of crossings:
-    /// `None` for the input until a round first finds crossings (a clean input is never checked
-    /// whole); `Some(false)` (an input crossing itself, which remeshing cannot make clean) turns
-    /// the guard off.
-    clean: Option<bool>,
 }
 
 impl CrossingGuard {
@@ -36,42 +37,46 @@ impl CrossingGuard {
             eps: crate::check::RELATIVE_INTERSECTION_EPS * diagonal,
             touch: RELATIVE_WELD_TOLERANCE * diagonal,
             radius,
-            clean: None,
         }
     }
 
-    /// Run `round` on `mesh`; while the result has crossing triangles, start again from the mesh
-    /// as it was, with every vertex within r of a crossing face frozen (r the radius, doubled at
-    /// each redo); after [`MAX_REDOS`] redos the round is skipped and `false` returned (a later
-    /// round would start from the same mesh and be skipped too). Frozen marks are cleared at the
-    /// end. When the input itself crosses, the round is kept as it is.
+    /// Run `round` on `mesh`; while the result has crossing pairs that the mesh before the round
+    /// did not have (the same corners; computed only once a round finds crossings), start again
+    /// from the mesh as it was, with every vertex within r of a new crossing's faces frozen (r
+    /// the radius, doubled at each redo); after [`MAX_REDOS`] redos the round is skipped and
+    /// `false` returned (a later round would start from the same mesh and be skipped too).
+    /// Frozen marks are cleared at the end. Crossings the input brings along (such as folds of
+    /// the needle triangles a Boolean leaves, which the input check does not count) are kept
+    /// where they are, but never switch the guard off.
     pub fn run_round(
         &mut self,
         mesh: &mut HalfedgeMesh,
         mut round: impl FnMut(&mut HalfedgeMesh),
     ) -> bool {
-        if self.clean == Some(false) {
-            round(mesh);
-            return true;
-        }
         let start = mesh.clone();
         let mut frozen = vec![false; start.n_vertices()];
         let mut radius = self.radius;
+        let mut before: Option<HashSet<PairKey>> = None;
         for _ in 0..=MAX_REDOS {
             round(mesh);
-            let crossing: Vec<[DVec3; 3]> = self.crossings(mesh).into_iter().flatten().collect();
-            if crossing.is_empty() {
+            let found = self.crossings(mesh);
+            if found.is_empty() {
                 mesh.vertex_frozen.fill(false);
-                self.clean = Some(true);
                 return true;
             }
-            if self.clean.is_none() && !self.crossings(&start).is_empty() {
+            let old =
+                before.get_or_insert_with(|| self.crossings(&start).iter().map(pair_key).collect());
+            let new: Vec<[DVec3; 3]> = found
+                .iter()
+                .filter(|pair| !old.contains(&pair_key(pair)))
+                .flatten()
+                .copied()
+                .collect();
+            if new.is_empty() {
                 mesh.vertex_frozen.fill(false);
-                self.clean = Some(false);
                 return true;
             }
-            self.clean = Some(true);
-            freeze_near(&start, &crossing, radius, &mut frozen);
+            freeze_near(&start, &new, radius, &mut frozen);
             *mesh = start.clone();
             mesh.vertex_frozen.clone_from(&frozen);
             radius *= 2.0;
@@ -86,11 +91,12 @@ impl CrossingGuard {
     /// [`fan_is_flat_embedding`] are skipped), as corner triples.
     fn crossings(&self, mesh: &HalfedgeMesh) -> Vec<[[DVec3; 3]; 2]> {
         let surface: TriMesh = mesh.to_trimesh();
-        let mut pairs: Vec<[[DVec3; 3]; 2]> = intersecting_triangles(&surface, self.eps, self.touch)
-            .into_iter()
-            .map(|hit| hit.triangles.map(|t| surface.corners(t as usize)))
-            .filter(|[a, b]| !separated(a, b, self.touch))
-            .collect();
+        let mut pairs: Vec<[[DVec3; 3]; 2]> =
+            intersecting_triangles(&surface, self.eps, self.touch)
+                .into_iter()
+                .map(|hit| hit.triangles.map(|t| surface.corners(t as usize)))
+                .filter(|[a, b]| !separated(a, b, self.touch))
+                .collect();
         let folds: Vec<[[DVec3; 3]; 2]> = (0..mesh.n_vertices() as u32)
             .into_par_iter()
             .filter(|&v| mesh.is_live_vertex(v))
@@ -119,15 +125,38 @@ impl CrossingGuard {
     }
 }
 
+/// The key of a crossing pair: its two triangles' corner bits, corners and triangles sorted.
+fn pair_key(pair: &[[DVec3; 3]; 2]) -> PairKey {
+    let bits = |t: &[DVec3; 3]| {
+        let mut corners = t.map(|p| p.to_array().map(f64::to_bits));
+        corners.sort_unstable();
+        let mut k = [0u64; 9];
+        for (i, c) in corners.iter().enumerate() {
+            k[3 * i..3 * i + 3].copy_from_slice(c);
+        }
+        k
+    };
+    let (a, b) = (bits(&pair[0]), bits(&pair[1]));
+    if a <= b {
+        [a, b]
+    } else {
+        [b, a]
+    }
+}
+
 /// Mark in `frozen` every live vertex of `mesh` within `radius` of one of `faces`.
 fn freeze_near(mesh: &HalfedgeMesh, faces: &[[DVec3; 3]], radius: f64, frozen: &mut [bool]) {
     let points: Vec<DVec3> = faces.iter().flatten().copied().collect();
-    let triangles = (0..faces.len() as u32).map(|f| [3 * f, 3 * f + 1, 3 * f + 2]).collect();
+    let triangles = (0..faces.len() as u32)
+        .map(|f| [3 * f, 3 * f + 1, 3 * f + 2])
+        .collect();
     let bvh = TriangleBvh::new(&TriMesh::new(points, triangles));
     let r2 = radius * radius;
     frozen.par_iter_mut().enumerate().for_each(|(v, mark)| {
         if !*mark && mesh.is_live_vertex(v as u32) {
-            *mark = bvh.closest_point(mesh.pos[v]).is_some_and(|h| h.distance_squared <= r2);
+            *mark = bvh
+                .closest_point(mesh.pos[v])
+                .is_some_and(|h| h.distance_squared <= r2);
         }
     });
 }
@@ -172,14 +201,24 @@ mod tests {
     }
 
     #[test]
-    fn an_input_that_crosses_itself_turns_the_guard_off() {
+    fn an_input_that_crosses_itself_keeps_its_crossings_and_gains_none() {
         let mut mesh = slab();
-        mesh.pos[4] = DVec3::new(2.0, 2.0, -1.0);
+        let through = DVec3::new(2.0, 2.0, -1.0);
+        mesh.pos[4] = through;
         let mut guard = CrossingGuard::new(&mesh, 1.0);
-        let up = DVec3::new(2.0, 2.0, -2.0);
-        guard.run_round(&mut mesh, move_corner(up));
-        assert_eq!(mesh.pos[4], up);
-        assert_eq!(guard.clean, Some(false));
+        let before = guard.crossings(&mesh).len();
+        assert!(before > 0);
+        // A round that leaves the crossing as it is, is kept.
+        assert!(guard.run_round(&mut mesh, |_| {}));
+        // Pushing the corner further makes other crossings: the round is undone.
+        guard.run_round(&mut mesh, move_corner(DVec3::new(3.0, 3.0, -2.0)));
+        assert_eq!(mesh.pos[4], through);
+        assert_eq!(guard.crossings(&mesh).len(), before);
+        // Pulling it back out of the wall removes the crossings: kept.
+        let out = DVec3::new(0.0, 0.0, 0.5);
+        guard.run_round(&mut mesh, move_corner(out));
+        assert_eq!(mesh.pos[4], out);
+        assert!(guard.crossings(&mesh).is_empty());
     }
 
     #[test]
@@ -188,7 +227,11 @@ mod tests {
         // The top corner pulled across its fan onto the far side of the top face's diagonal
         // folds the top face pair over: they share an edge and overlap.
         mesh.pos[4] = DVec3::new(12.0, 12.0, 0.1);
-        let guard = CrossingGuard { eps: 1e-12, touch: 1e-9, radius: 1.0, clean: None };
+        let guard = CrossingGuard {
+            eps: 1e-12,
+            touch: 1e-9,
+            radius: 1.0,
+        };
         assert!(!guard.crossings(&mesh).is_empty());
     }
 }

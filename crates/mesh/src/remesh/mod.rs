@@ -40,7 +40,8 @@ pub struct RemeshOptions {
     /// Finally offset the vertices along their normals so that each triangle's mean deviation
     /// from the input vanishes (chords across curved parts otherwise lose volume, 11 % on the
     /// cantilever reconstruction at L = 1.5), at the same triangle count; vertices then lie off
-    /// the input by up to about a sixth of the sagitta of an edge (feature lines stay on it).
+    /// the input by about half the sagitta of an edge across the curvature (feature lines stay
+    /// on it). The offset is dropped if the input check then finds more crossing pairs.
     pub keep_volume: bool,
 }
 
@@ -114,6 +115,12 @@ fn is_too_long(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
 /// Whether the edge `a b` is shorter than 4/5 of its ends' mean target length.
 fn is_too_short(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
     a.distance_squared(b) < (0.8 * (0.5 * (sa + sb))).powi(2)
+}
+
+/// Crossing triangle pairs of `mesh` by [`crate::check::check_and_repair`] (after its welding).
+fn welded_crossings(mesh: &TriMesh) -> Result<usize, MeshError> {
+    let options = crate::check::RepairOptions { min_island_fraction: 0.0, ..Default::default() };
+    Ok(crate::check::check_and_repair(mesh, &options)?.1.self_intersections.pairs)
 }
 
 /// Isotropic remeshing of a manifold (closed or open) triangle mesh towards edge length L
@@ -204,12 +211,19 @@ pub fn isotropic_remesh_with_progress(
             break;
         }
     }
+    let mut out = work.to_trimesh();
     if options.keep_volume {
         guard.run_round(&mut work, |work| volume::offset_for_volume(work, &projector));
+        let offset = work.to_trimesh();
+        // The input check welds vertices closer than its tolerance (such as the two copies of a
+        // split pinched vertex), where the offset can make crossings the guard does not see.
+        if welded_crossings(&offset)? <= welded_crossings(&out)? {
+            out = offset;
+        }
     }
     progress.end();
     Ok(Remeshed {
-        mesh: work.to_trimesh(),
+        mesh: out,
         target_edge_length: l,
     })
 }
