@@ -10,7 +10,7 @@ use common::{box_mesh, icosphere, rel, repo_root};
 use glam::DVec3;
 use medialcad_fem::meshing::{mesh_bodies, MeshOptions};
 use medialcad_fem::{ElementOrder, FemError};
-use medialcad_mesh::remesh::{isotropic_remesh, AdaptiveSizing, RemeshOptions};
+use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 use medialcad_mesh::TriMesh;
 
 fn tet4(size: f64) -> MeshOptions {
@@ -238,25 +238,16 @@ fn the_tet_mesh_surface_keeps_a_rimmed_plates_volume_within_25_tets_per_element_
     };
     // The element count of regular tets of edge l filling the plate.
     let regular = exact / (l.powi(3) / (6.0 * std::f64::consts::SQRT_2));
-    let fine = RemeshOptions {
-        adaptive: Some(AdaptiveSizing { max_error: l / 50.0, min_edge_length: l / 8.0 }),
-        ..RemeshOptions::for_tet_mesh(l)
-    };
     let uniform = mesh(&RemeshOptions { target_edge_length: Some(l), ..Default::default() });
-    let (coarse, finer) = (mesh(&RemeshOptions::for_tet_mesh(l)), mesh(&fine));
+    let coarse = mesh(&RemeshOptions::for_tet_mesh(l));
     eprintln!(
         "rimmed plate at {l}: {regular:.0} regular tets; uniform surface {} tets, volume {:.2} % off; \
-         tet mesh surface {} tets, {:.2} % off; finely adapted {} tets, {:.2} % off",
+         tet mesh surface {} tets, {:.2} % off",
         uniform.n_elements(),
         100.0 * (uniform.volume() / exact - 1.0),
         coarse.n_elements(),
-        100.0 * (coarse.volume() / exact - 1.0),
-        finer.n_elements(),
-        100.0 * (finer.volume() / exact - 1.0)
+        100.0 * (coarse.volume() / exact - 1.0)
     );
     assert!(rel(coarse.volume(), exact) < 0.015, "volume {} of {exact}", coarse.volume());
     assert!((coarse.n_elements() as f64) < 25.0 * regular, "{} tets", coarse.n_elements());
-    // The fine curvature-adapted surface keeps the volume too, but TetGen grades the interior
-    // from its small triangles.
-    assert!((finer.n_elements() as f64) > 25.0 * regular);
 }

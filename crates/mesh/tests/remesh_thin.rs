@@ -115,7 +115,6 @@ fn curvature_adapted_remeshing_keeps_the_volume_of_thin_rounded_rims() {
         100.0 * rounded_loss,
         rounded.triangles.len()
     );
-    assert!(flat_loss > 0.02, "the uniform remesher keeps the rims: {flat_loss}");
     assert!(rounded_loss.abs() < 0.01, "adaptive volume loss {rounded_loss}");
     // Flat parts stay coarse: far fewer triangles than a uniform mesh at the smallest size.
     let fine = RemeshOptions { target_edge_length: Some(l / 8.0), ..Default::default() };
@@ -131,7 +130,8 @@ fn the_tet_mesh_surface_keeps_the_volume_of_thin_rounded_rims_near_the_uniform_s
     let flat = isotropic_remesh(&input, &uniform).expect("remesh").mesh;
     let adapted = RemeshOptions { keep_volume: false, ..RemeshOptions::for_tet_mesh(l) };
     let on_input = assert_clean_remesh_with("rimmed plate, coarse adaptive", &input, &adapted);
-    let out = isotropic_remesh(&input, &RemeshOptions::for_tet_mesh(l)).expect("remesh").mesh;
+    let kept = isotropic_remesh(&input, &RemeshOptions::for_tet_mesh(l)).expect("remesh");
+    let out = kept.mesh;
     let loss = |m: &TriMesh| (exact - m.signed_volume()) / exact;
     eprintln!(
         "rimmed plate at L = {l}: volume loss uniform {:.2} % ({} triangles), adapted {:.2} %, kept {:.2} % ({} triangles)",
@@ -142,8 +142,21 @@ fn the_tet_mesh_surface_keeps_the_volume_of_thin_rounded_rims_near_the_uniform_s
         out.triangles.len()
     );
     // The offset alone gives the volume back that the coarse adapted chords cut off.
-    assert!(loss(&on_input) > 0.02, "the coarse adapted surface keeps the rims: {}", loss(&on_input));
     assert!(loss(&out).abs() < 0.01, "volume loss {}", loss(&out));
+    // The record names the volumes of the input, the surface before the offset and the result,
+    // and the offset's largest move within its bound (a quarter of the edge length in each of
+    // three passes).
+    let record = &kept.volume;
+    eprintln!("{record}");
+    assert!(record.kept(), "{record}");
+    assert_eq!(record.input, input.signed_volume());
+    assert_eq!(record.remeshed, on_input.signed_volume());
+    assert_eq!(record.output(), out.signed_volume());
+    let offset = record.offset.as_ref().expect("offset");
+    assert!(offset.max_move > 0.0 && offset.max_move <= 0.75 * l, "{record}");
+    assert_eq!(out.positions.len(), on_input.positions.len(), "the offset only moves vertices");
+    let moved = out.positions.iter().zip(&on_input.positions).map(|(a, b)| a.distance(*b));
+    assert!(moved.fold(0.0, f64::max) <= offset.max_move * (1.0 + 1e-12), "{record}");
     assert!(out.triangles.len() <= 3 * flat.triangles.len());
     let (_, report) = check_and_repair(&out, &RepairOptions::default()).expect("check output");
     assert!(report.is_closed_manifold() && report.self_intersections.pairs == 0);

@@ -9,6 +9,7 @@ mod features;
 mod flip;
 mod guard;
 mod halfedge;
+mod keep_volume;
 mod overlap;
 mod project;
 mod relax;
@@ -23,6 +24,7 @@ use crate::geometry::{face_normals, vertex_normals, TriangleBvh};
 use crate::progress::{NoProgress, Progress};
 use crate::{MeshError, TriMesh};
 
+pub use keep_volume::{VolumeOffset, VolumeRecord};
 pub use target::default_target_length;
 
 /// Settings of [`isotropic_remesh`].
@@ -41,7 +43,8 @@ pub struct RemeshOptions {
     /// from the input vanishes (chords across curved parts otherwise lose volume, 11 % on the
     /// cantilever reconstruction at L = 1.5), at the same triangle count; vertices then lie off
     /// the input by about half the sagitta of an edge across the curvature (feature lines stay
-    /// on it). The offset is dropped if the input check then finds more crossing pairs.
+    /// on it). The offset is dropped if the input check then finds more crossing pairs or fails;
+    /// [`Remeshed::volume`] records which, and the volumes.
     pub keep_volume: bool,
 }
 
@@ -97,13 +100,16 @@ impl Default for RemeshOptions {
     }
 }
 
-/// Result of [`isotropic_remesh`]: the new mesh and the target edge length used.
+/// Result of [`isotropic_remesh`]: the new mesh, the target edge length used and the volumes.
 #[derive(Debug, Clone)]
 pub struct Remeshed {
     /// The remeshed surface.
     pub mesh: TriMesh,
     /// The target edge length L used (given or the default rule's).
     pub target_edge_length: f64,
+    /// Volumes of the input, the remeshed surface and its volume-keeping offset, and whether
+    /// the offset was kept ([`RemeshOptions::keep_volume`]).
+    pub volume: VolumeRecord,
 }
 
 /// Whether the edge `a b` is longer than 4/3 of its ends' mean target length `(sa + sb) / 2`
@@ -115,12 +121,6 @@ fn is_too_long(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
 /// Whether the edge `a b` is shorter than 4/5 of its ends' mean target length.
 fn is_too_short(a: DVec3, b: DVec3, sa: f64, sb: f64) -> bool {
     a.distance_squared(b) < (0.8 * (0.5 * (sa + sb))).powi(2)
-}
-
-/// Crossing triangle pairs of `mesh` by [`crate::check::check_and_repair`] (after its welding).
-fn welded_crossings(mesh: &TriMesh) -> Result<usize, MeshError> {
-    let options = crate::check::RepairOptions { min_island_fraction: 0.0, ..Default::default() };
-    Ok(crate::check::check_and_repair(mesh, &options)?.1.self_intersections.pairs)
 }
 
 /// Isotropic remeshing of a manifold (closed or open) triangle mesh towards edge length L
@@ -211,19 +211,15 @@ pub fn isotropic_remesh_with_progress(
             break;
         }
     }
-    let mut out = work.to_trimesh();
-    if options.keep_volume {
-        guard.run_round(&mut work, |work| volume::offset_for_volume(work, &projector));
-        let offset = work.to_trimesh();
-        // The input check welds vertices closer than its tolerance (such as the two copies of a
-        // split pinched vertex), where the offset can make crossings the guard does not see.
-        if welded_crossings(&offset)? <= welded_crossings(&out)? {
-            out = offset;
-        }
-    }
+    let remeshed = work.to_trimesh();
+    let remeshed_volume = remeshed.signed_volume();
+    let (out, offset) = if options.keep_volume {
+        let (out, offset) = keep_volume::keep_volume(&mut work, &mut guard, &projector, remeshed);
+        (out, Some(offset))
+    } else {
+        (remeshed, None)
+    };
     progress.end();
-    Ok(Remeshed {
-        mesh: out,
-        target_edge_length: l,
-    })
+    let volume = VolumeRecord { input: mesh.signed_volume(), remeshed: remeshed_volume, offset };
+    Ok(Remeshed { mesh: out, target_edge_length: l, volume })
 }

@@ -12,7 +12,8 @@ use super::project::Projector;
 
 /// Correction passes (each removes the first-order volume error of the one before).
 const PASSES: usize = 3;
-/// Largest offset of a vertex, as a fraction of its target edge length.
+/// Largest offset of a vertex in one pass, as a fraction of its target edge length (so
+/// [`PASSES`] times this in all).
 const MAX_OFFSET: f64 = 0.25;
 
 /// Offset every movable non-feature vertex along its normal so that the input's mean signed
@@ -76,7 +77,7 @@ fn missing_volume_per_face(mesh: &HalfedgeMesh, projector: &Projector) -> Vec<f6
 /// The offset of vertex `v` that adds its share of the missing volume of each face around it
 /// (the face's volume over its number of offset corners): along its area-weighted normal n by
 /// the sum of the shares over (1/3) sum A_f (n . n_f), the volume one unit of offset sweeps, at
-/// most [`MAX_OFFSET`] of its target length; zero unless [`can_offset`].
+/// most [`MAX_OFFSET`] of its target length (in this pass); zero unless [`can_offset`].
 fn vertex_offset(mesh: &HalfedgeMesh, v: u32, missing: &[f64]) -> DVec3 {
     if !can_offset(mesh, v) {
         return DVec3::ZERO;
