@@ -22,6 +22,23 @@ pub fn interleave(system: &ReducedStiffness, vectors: &[Vec<f64>]) -> Vec<f64> {
     (0..system.n_free() * m).map(|idx| free[idx % m][idx / m]).collect()
 }
 
+/// The row-interleaved initial guess of a solve with `k` load cases: the free-dof parts of the
+/// full-length vectors `start` (one per load case), or zero for none; an error otherwise.
+pub fn initial_guess(system: &ReducedStiffness, start: &[Vec<f64>], k: usize) -> Result<Vec<f64>, TopoptError> {
+    if start.is_empty() {
+        return Ok(vec![0.0; system.n_free() * k]);
+    }
+    if start.len() != k || start.iter().any(|v| v.len() != system.n_dofs()) {
+        return Err(TopoptError::Study(format!(
+            "the initial guess has {} vectors of lengths {:?}, not {k} of length {}",
+            start.len(),
+            start.iter().map(Vec::len).collect::<Vec<_>>(),
+            system.n_dofs()
+        )));
+    }
+    Ok(interleave(system, start))
+}
+
 /// Column `c` of a row-interleaved block of `k` columns.
 pub fn column(x: &[f64], k: usize, c: usize) -> Vec<f64> {
     x.iter().skip(c).step_by(k).copied().collect()

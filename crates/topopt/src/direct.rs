@@ -10,7 +10,7 @@
 
 use medialcad_fem::solve::csr::CsrMatrix;
 
-use crate::block::{column, interleave};
+use crate::block::{column, initial_guess, interleave};
 use crate::grid::Grid;
 use crate::hex8::Hex8Stiffness;
 use crate::mixed::MixedCholesky;
@@ -21,7 +21,8 @@ use crate::TopoptError;
 pub const REBUILD_FRACTION: f64 = 0.05;
 
 /// Systems with at least this many unknowns are factorized in two halves at once (see
-/// [`crate::halves`]) when rayon has two threads or more.
+/// [`crate::halves`]), whatever rayon's thread count (one thread runs the halves in turn), so
+/// that the f32 factor's rounding, hence the result, is the same on any number of threads.
 pub const SPLIT_MIN_UNKNOWNS: usize = 4000;
 
 /// One reduced system: its nodes, numbering, matrix and factor.
@@ -59,6 +60,11 @@ impl DirectSolver {
         self.system.as_ref().map_or(0, |s| s.nodes.iter().filter(|n| !**n).count())
     }
 
+    /// Whether the current factor is the f32 one of the two halves (see [`crate::halves`]).
+    pub fn is_split(&self) -> bool {
+        self.system.as_ref().is_some_and(|s| s.factor.is_split())
+    }
+
     /// The nodes the system needs for `moduli` and `loads`: those of a non-void element or
     /// with a load (all, without a void modulus).
     fn needed_nodes(&self, moduli: &[f64], loads: &[Vec<f64>]) -> Vec<bool> {
@@ -86,9 +92,7 @@ impl DirectSolver {
             let held: Vec<bool> = (0..self.held.len()).map(|d| self.held[d] || !needed[d / 3]).collect();
             let stiffness = ReducedStiffness::new(self.grid, &held)?;
             let matrix = stiffness.pattern();
-            let halves = (stiffness.n_free() >= SPLIT_MIN_UNKNOWNS && rayon::current_num_threads() > 1)
-                .then(|| stiffness.nested_dissection_halves())
-                .flatten();
+            let halves = (stiffness.n_free() >= SPLIT_MIN_UNKNOWNS).then(|| stiffness.nested_dissection_halves()).flatten();
             let factor = MixedCholesky::analyse(&matrix, &stiffness.nested_dissection_order(), halves)?;
             self.system = Some(System { nodes: needed, stiffness, matrix, factor });
         }
@@ -112,10 +116,9 @@ impl DirectSolver {
         let system = self.system_for(needed)?;
         system.stiffness.assemble_into(ke, moduli, &mut system.matrix.values);
         system.factor.factorize(&system.matrix)?;
-        let n = system.stiffness.n_free();
         let m = loads.len();
         let b = interleave(&system.stiffness, loads);
-        let mut x = if start.len() == m { interleave(&system.stiffness, start) } else { vec![0.0; n * m] };
+        let mut x = initial_guess(&system.stiffness, start, m)?;
         let steps = system.factor.solve(&system.matrix, &b, &mut x, m, tolerance)?;
         let displacements = (0..m).map(|c| system.stiffness.expand(&column(&x, m, c))).collect();
         Ok((displacements, steps))

@@ -20,6 +20,11 @@ use medialcad_fem::solve::csr::CsrMatrix;
 use crate::part::{out_of_memory, Part, OUTSIDE};
 use crate::TopoptError;
 
+/// Largest separator split off (rows): its dense f32 blocks (each half's L_h and C_h, and their
+/// trailing blocks in the halves' factors: at most 6 of ns^2 floats at once) stay below
+/// 6 x 36 MB = 216 MB; a larger separator is left to the whole factor.
+pub const MAX_SEPARATOR: usize = 3000;
+
 /// The two halves' submatrices, each ending with the separator's rows.
 pub struct Halves {
     parts: [Part; 2],
@@ -73,15 +78,30 @@ fn trailing_factor(symbolic: &SymbolicSupernodalCholesky<u32>, values: &[f32], s
     l
 }
 
+/// Whether an entry of `a` joins a row among the first `halves[0]` of `order` to one among the
+/// next `halves[1]` (the precondition of [`Halves::new`]).
+fn halves_couple(a: &CsrMatrix, order: &[u32], halves: [usize; 2]) -> bool {
+    // The half of each row (2: the separator); both triangles are looked at.
+    let mut half = vec![2u8; a.n_rows];
+    for (i, &r) in order[..halves[0] + halves[1]].iter().enumerate() {
+        half[r as usize] = u8::from(i >= halves[0]);
+    }
+    (0..a.n_rows).any(|r| {
+        let range = a.row_ptr[r] as usize..a.row_ptr[r + 1] as usize;
+        half[r] < 2 && a.col_idx[range].iter().any(|&c| half[c as usize] == 1 - half[r])
+    })
+}
+
 impl Halves {
     /// The halves of the symmetric `a` eliminated in `order` (a permutation of its rows) whose
     /// first `halves[0]` and next `halves[1]` rows do not couple: none if a half or the
-    /// separator is empty.
+    /// separator is empty, or the separator has more than [`MAX_SEPARATOR`] rows.
     pub fn new(a: &CsrMatrix, order: &[u32], halves: [usize; 2]) -> Result<Option<Halves>, TopoptError> {
         let split = halves[0] + halves[1];
-        if halves.contains(&0) || split >= order.len() {
+        if halves.contains(&0) || split >= order.len() || order.len() - split > MAX_SEPARATOR {
             return Ok(None);
         }
+        debug_assert!(!halves_couple(a, order, halves), "the halves of the nested dissection couple");
         let separator = &order[split..];
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
@@ -123,8 +143,8 @@ impl Halves {
         };
         let ([v0, v1], [m0, m1]) = (&mut values, &mut matrices);
         let (first, second) = rayon::join(|| half(&self.parts[0], m0, v0), || half(&self.parts[1], m1, v1));
-        let (Some((l0, c0)), Some((l1, c1))) = (first?, second?) else { return Ok(None) };
-        let mut schur = &c0 + &c1;
+        let (Some((l0, mut schur)), Some((l1, c1))) = (first?, second?) else { return Ok(None) };
+        schur += c1;
         self.parts[0].subtract_trailing_block(a, self.inner(0), &mut schur);
         let mut mem = MemBuffer::try_new(cholesky_in_place_scratch::<f32>(ns, Par::Seq, Default::default()))
             .map_err(|_| out_of_memory("separator workspace"))?;

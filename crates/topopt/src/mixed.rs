@@ -47,8 +47,9 @@ impl MixedCholesky {
     /// Symbolic analysis of the symmetric matrix `a` (lower triangle) eliminating row
     /// `order[i]` i-th; `order` must be a permutation of the rows. With `halves`, the first
     /// `halves[0]` and the next `halves[1]` rows of `order` must not couple (the two halves of
-    /// a nested dissection's first cut, the separator after them), and are factorized at the
-    /// same time.
+    /// a nested dissection's first cut, the separator after them; checked in debug builds),
+    /// and are factorized at the same time unless the separator has more than
+    /// [`crate::halves::MAX_SEPARATOR`] rows.
     pub fn analyse(a: &CsrMatrix, order: &[u32], halves: Option<[usize; 2]>) -> Result<MixedCholesky, TopoptError> {
         let n = a.n_rows;
         if a.n_cols != n {

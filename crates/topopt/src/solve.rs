@@ -7,7 +7,7 @@ use std::sync::Mutex;
 
 use medialcad_fem::solve::pcg::PcgOptions;
 
-use crate::block::{block_pcg, column, interleave};
+use crate::block::{block_pcg, column, initial_guess, interleave};
 use crate::direct::DirectSolver;
 use crate::grid::Grid;
 use crate::hex8::Hex8Stiffness;
@@ -127,7 +127,7 @@ impl LinearSolver {
                 let mg = Multigrid::new(hierarchy, &k, self.smoother_degree)?;
                 let m = loads.len();
                 let b = interleave(system, loads);
-                let mut x = if start.len() == m { interleave(system, start) } else { vec![0.0; b.len()] };
+                let mut x = initial_guess(system, start, m)?;
                 let iterations =
                     block_pcg(&k, &b, &mut x, m, |r, z| mg.apply(r, z, m), tolerance, self.pcg.max_iterations)?;
                 let displacements = (0..m).map(|c| system.expand(&column(&x, m, c))).collect();

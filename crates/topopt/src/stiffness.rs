@@ -77,6 +77,11 @@ impl ReducedStiffness {
         self.dof_of_row.len()
     }
 
+    /// Number of grid dofs (the length of a full-length vector, free and fixed).
+    pub fn n_dofs(&self) -> usize {
+        self.row_of_dof.len()
+    }
+
     /// The free rows in nested-dissection order (see [`crate::ordering`]), for the Cholesky
     /// analysis.
     pub fn nested_dissection_order(&self) -> Vec<u32> {

@@ -8,6 +8,7 @@
 use glam::DVec3;
 use medialcad_fem::solve::cholesky::CholeskyFactor;
 use medialcad_topopt::direct::DirectSolver;
+use medialcad_topopt::halves::{Halves, MAX_SEPARATOR};
 use medialcad_topopt::hex8::Hex8Stiffness;
 use medialcad_topopt::mixed::MixedCholesky;
 use medialcad_topopt::stiffness::ReducedStiffness;
@@ -118,4 +119,59 @@ fn void_nodes_are_left_out_and_come_back() {
     for (e, r) in exact.iter().zip(&refilled) {
         assert!((r / e - 1.0).abs() < 1e-10, "compliance {r} after refilling, {e} exact");
     }
+}
+
+/// The direct solve does not depend on rayon's thread count: on a system large enough to be
+/// factorized in halves, a pool of 1 thread and one of 2 give bit-identical displacements.
+#[test]
+fn displacements_do_not_depend_on_the_thread_count() {
+    let (grid, fixed, loads) = cantilever_of_length(40);
+    let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
+    let moduli = moduli(&grid, |_| false);
+    let solve = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let mut solver = DirectSolver::new(grid, fixed.clone(), Some(EMIN)).unwrap();
+            let (u, _) = solver.solve(&ke, &moduli, &loads, &[], 1e-10).unwrap();
+            assert!(solver.is_split(), "{threads} threads: the system is not factorized in halves");
+            u
+        })
+    };
+    let (one, two) = (solve(1), solve(2));
+    for (a, b) in one.iter().zip(&two) {
+        assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "displacements differ between 1 and 2 threads");
+    }
+}
+
+/// A warm start with another number of vectors than load cases, or of another length than the
+/// grid's dofs, is an error, not silently a start from zero.
+#[test]
+fn a_start_of_the_wrong_shape_is_an_error() {
+    let (grid, fixed, loads) = cantilever();
+    let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
+    let moduli = moduli(&grid, |_| false);
+    let mut solver = DirectSolver::new(grid, fixed, None).unwrap();
+    let (u, _) = solver.solve(&ke, &moduli, &loads, &[], 1e-10).unwrap();
+    assert!(solver.solve(&ke, &moduli, &loads, &u[..1], 1e-10).is_err());
+    let short = vec![u[0][1..].to_vec(), u[1].clone()];
+    assert!(solver.solve(&ke, &moduli, &loads, &short, 1e-10).is_err());
+    let (again, steps) = solver.solve(&ke, &moduli, &loads, &u, 1e-10).unwrap();
+    assert_eq!(again.len(), 2);
+    assert!(steps.iter().all(|&s| s <= 1), "a start at the solution took {steps:?} steps");
+}
+
+/// A first cut whose separator has more than [`MAX_SEPARATOR`] rows is not split off (its dense
+/// blocks would take too much memory): on a 40 x 33 x 33 grid the cut across x is a plane of
+/// 34 x 34 nodes, 3468 dofs.
+#[test]
+fn a_large_separator_is_not_split_off() {
+    let grid = Grid { nelx: 40, nely: 33, nelz: 33, h: 1.0, origin: DVec3::ZERO };
+    let fixed: Vec<bool> = (0..3 * grid.n_nodes()).map(|d| grid.node_coords(d / 3)[0] == 0).collect();
+    let system = ReducedStiffness::new(grid, &fixed).unwrap();
+    let halves = system.nested_dissection_halves().unwrap();
+    let separator = system.n_free() - halves[0] - halves[1];
+    assert_eq!(separator, 3 * 34 * 34);
+    assert!(separator > MAX_SEPARATOR);
+    let pattern = system.pattern();
+    assert!(Halves::new(&pattern, &system.nested_dissection_order(), halves).unwrap().is_none());
 }
