@@ -1,14 +1,18 @@
 //! Repair of cage faces that no dilation can thicken into a manifold solid: degenerate faces,
 //! duplicated faces (a face and its reverse, e.g. a tube hub quad laid over a one-quad strip)
 //! and faces folded onto a neighbour across a junction edge (two faces sharing two or more
-//! edges, one of them with three or more faces). Each is removed and reported, so that a faulty
+//! edges, one of them with three or more faces) and faces pinched onto a junction edge (both
+//! sides at both of its ends in one wedge). Each is removed and reported, so that a faulty
 //! cage still gives a closed solid and the message says which face was dropped and why.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use medialcad_cage::Cage;
 
-use crate::wedge::polygon_normal;
+use medialcad_mesh::subdivide::Adjacency;
+use medialcad_mesh::PolyMesh;
+
+use crate::wedge::{polygon_normal, wedges, BOTTOM, TOP};
 
 /// Why a cage face was removed before dilation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,6 +30,10 @@ pub enum RepairKind {
         /// The face that is kept.
         with: usize,
     },
+    /// Its top and bottom sides fall into one wedge at both ends of a shared edge (a sheet
+    /// hanging from another sheet's inside by one junction edge whose ends are rim ends): the
+    /// two offset copies would run along one control edge with the other sheet's.
+    Pinched,
 }
 
 /// One repair of the cage: face `face` (an index into the cage as given) was removed.
@@ -53,6 +61,11 @@ impl std::fmt::Display for CageRepair {
             RepairKind::Overlap { with } => write!(
                 f,
                 "cage face {} removed: it folds onto face {with} across a junction edge (two shared edges)",
+                self.face
+            ),
+            RepairKind::Pinched => write!(
+                f,
+                "cage face {} removed: pinched onto a junction edge (its sides share one wedge at both ends)",
                 self.face
             ),
         }
@@ -92,6 +105,10 @@ pub(crate) fn repair_cage(cage: &Cage) -> Repaired {
         }
     }
     while let Some(repair) = next_overlap(&faces) {
+        faces[repair.face] = None;
+        repairs.push(repair);
+    }
+    while let Some(repair) = next_pinched(mesh, &faces) {
         faces[repair.face] = None;
         repairs.push(repair);
     }
@@ -172,6 +189,32 @@ fn next_overlap(faces: &[Option<Vec<u32>>]) -> Option<CageRepair> {
                 kind: RepairKind::Overlap { with: kept },
             }
         })
+    })
+}
+
+/// The first of the remaining `faces` whose top and bottom wedges coincide at both ends of an
+/// edge it shares with other faces (see [`RepairKind::Pinched`]), as its removal.
+fn next_pinched(mesh: &PolyMesh, faces: &[Option<Vec<u32>>]) -> Option<CageRepair> {
+    let alive: Vec<usize> = (0..faces.len()).filter(|&f| faces[f].is_some()).collect();
+    let trial = PolyMesh {
+        positions: mesh.positions.clone(),
+        faces: alive.iter().filter_map(|&f| faces[f].clone()).collect(),
+        ..PolyMesh::default()
+    };
+    let adj = Adjacency::new(&trial);
+    let w = wedges(&trial, &adj);
+    let one = |f: usize, k: usize| w.class(f, k, TOP) == w.class(f, k, BOTTOM);
+    let pinched = trial.faces.iter().enumerate().find(|&(f, face)| {
+        let n = face.len();
+        (0..n).any(|k| {
+            adj.edge_faces[adj.face_edges[f][k] as usize].len() > 1
+                && one(f, k)
+                && one(f, (k + 1) % n)
+        })
+    })?;
+    Some(CageRepair {
+        face: alive[pinched.0],
+        kind: RepairKind::Pinched,
     })
 }
 

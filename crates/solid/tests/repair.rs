@@ -25,16 +25,26 @@ fn strip() -> Cage {
         .flat_map(|y| (0..3).map(move |x| DVec3::new(x as f64, y as f64, 0.0)))
         .collect();
     positions.extend([DVec3::new(-1.0, 1.5, 0.3), DVec3::new(0.5, 0.5, 0.0)]);
+    one_group(
+        positions,
+        vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4]],
+        "tube",
+        0.2,
+    )
+}
+
+/// A cage of one group `name` with the same radius at every vertex.
+fn one_group(positions: Vec<DVec3>, faces: Vec<Vec<u32>>, name: &str, radius: f64) -> Cage {
+    let n = positions.len();
     let mesh = PolyMesh {
         positions,
-        faces: vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4]],
-        group_names: vec!["tube".into()],
-        face_group: vec![0, 0],
+        face_group: vec![0; faces.len()],
+        faces,
+        group_names: vec![name.into()],
     };
-    let n = mesh.positions.len();
     Cage {
         mesh,
-        radii: vec![0.2; n],
+        radii: vec![radius; n],
         vertex_group: vec![0; n],
         ..Cage::default()
     }
@@ -118,5 +128,47 @@ fn degenerate_faces_are_removed_and_repeated_corners_merged() {
     assert_eq!(
         build_solid(&empty, &SolidOptions::default()),
         Err(SolidError::Empty)
+    );
+}
+
+/// A 3 x 3 grid of unit quads in z = 0 (vertex `x + 4 y`) and a unit quad standing on the
+/// interior edge 5-6 (the GE bracket's sheet 5 hung from sheet 2 by one junction edge whose ends
+/// are its rim ends), radius 0.1.
+fn plate_with_fin() -> Cage {
+    let mut positions: Vec<DVec3> = (0..4)
+        .flat_map(|y| (0..4).map(move |x| DVec3::new(x as f64, y as f64, 0.0)))
+        .collect();
+    positions.extend([DVec3::new(2.0, 1.0, 1.0), DVec3::new(1.0, 1.0, 1.0)]);
+    let mut faces: Vec<Vec<u32>> = (0..3)
+        .flat_map(|y| (0..3).map(move |x| x + 4 * y))
+        .map(|v| vec![v, v + 1, v + 5, v + 4])
+        .collect();
+    faces.push(vec![5, 6, 16, 17]);
+    one_group(positions, faces, "sheet", 0.1)
+}
+
+#[test]
+fn a_face_hung_by_one_junction_edge_between_its_rim_ends_is_removed() {
+    // At vertices 5 and 6 the plate is a disk, so its lower side wraps round the fin's ends and
+    // the fin's top and bottom fall into one wedge there: both offset copies of the fin and the
+    // plate's lower copies of faces 1 and 4 would all run along one control edge.
+    let cage = plate_with_fin();
+    let solid = build_solid(&cage, &SolidOptions::default()).expect("repaired solid");
+    assert_eq!(
+        solid.repairs,
+        vec![CageRepair {
+            face: 9,
+            kind: RepairKind::Pinched
+        }]
+    );
+    assert_closed_oriented(&solid.control);
+    let mut plate = cage.clone();
+    plate.mesh.faces.pop();
+    plate.mesh.face_group.pop();
+    assert_eq!(
+        solid.control,
+        build_solid(&plate, &SolidOptions::default())
+            .expect("solid")
+            .control
     );
 }
