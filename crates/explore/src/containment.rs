@@ -52,17 +52,23 @@ pub struct Containment {
 }
 
 /// Containment of the closed surface `part` in `space`: the outside volume by midpoint-rule
-/// sampling on a regular grid of about `samples` cells over the part's bounding box (inside
-/// the part by the generalized winding number), the exceedance over the part's vertices.
+/// sampling ([`sampled_outside`]), skipped when every vertex lies in the space (exact for a
+/// convex space such as the design box), the exceedance over the part's vertices.
 pub fn containment(part: &TriMesh, space: &SpaceShape, samples: usize) -> Containment {
     let max_exceedance = part.positions.par_iter().map(|&p| space.distance_outside(p)).reduce(|| 0.0, f64::max);
+    let (outside_volume, outside_fraction) = if max_exceedance == 0.0 { (0.0, 0.0) } else { sampled_outside(part, space, samples) };
+    Containment { outside_volume, outside_fraction, max_exceedance }
+}
+
+/// The volume of the closed surface `part` outside `space` and its fraction of the part's
+/// volume, always sampled (midpoint rule on a regular grid of about `samples` cells over the
+/// part's bounding box, inside the part by the generalized winding number): a body spanning a
+/// notch of a non-convex space has every vertex inside it and half its volume outside.
+pub fn sampled_outside(part: &TriMesh, space: &SpaceShape, samples: usize) -> (f64, f64) {
     let volume = part.signed_volume();
-    let Some((lo, hi)) = part.bbox() else {
-        return Containment { outside_volume: 0.0, outside_fraction: 0.0, max_exceedance };
+    let Some((lo, hi)) = part.bbox().filter(|_| volume > 0.0) else {
+        return (0.0, 0.0);
     };
-    if max_exceedance == 0.0 || volume <= 0.0 {
-        return Containment { outside_volume: 0.0, outside_fraction: 0.0, max_exceedance };
-    }
     let size = (hi - lo).max(DVec3::splat(1e-12));
     let h = (size.x * size.y * size.z / samples.max(1) as f64).cbrt();
     let n = (size / h).ceil().max(DVec3::ONE);
@@ -85,5 +91,5 @@ pub fn containment(part: &TriMesh, space: &SpaceShape, samples: usize) -> Contai
         })
         .sum();
     let outside_volume = outside_cells as f64 * cell.x * cell.y * cell.z;
-    Containment { outside_volume, outside_fraction: outside_volume / volume, max_exceedance }
+    (outside_volume, outside_volume / volume)
 }

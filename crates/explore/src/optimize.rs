@@ -26,7 +26,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::containment::{containment, SpaceShape};
 use crate::pipeline::{write_reconstruction, PreparedSurface, ReconstructOptions, Reconstruction};
-use crate::run::{number, part_fe, part_solid, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
+use crate::run::{number, part_fe, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
+use crate::union::{part_solid, UnionReport};
 use crate::study::LoadedStudy;
 use crate::ExploreError;
 use design::{CoarseFe, Designer, Measured, ParameterKind, Target};
@@ -167,6 +168,10 @@ pub struct StudyContext<'a> {
     pub surface: &'a PreparedSurface,
     pub proposal_part: &'a TriMesh,
     pub bodies: &'a [(String, TriMesh)],
+    /// The bodies the reconstruction fills, left out of every design's FE solid: the decision is
+    /// frozen so that the objective stays smooth (a plate joined in one evaluation and not in the
+    /// next would step the mesh and k by its faces' refinement, not by the design).
+    pub left_out: &'a [String],
     /// The design-space surface every part is clipped to before FE, when the study asks.
     pub clip: Option<&'a TriMesh>,
     pub reconstruction: &'a Reconstruction,
@@ -194,6 +199,7 @@ impl StudyContext<'_> {
             element_size,
             space: self.space,
             bodies: self.bodies,
+            left_out: self.left_out,
             clip: self.clip,
             containment_samples: CONTAINMENT_SAMPLES,
             scratch,
@@ -214,8 +220,9 @@ impl StudyContext<'_> {
     }
 
     /// Exports a design (STEP, STL, OBJ and the reproducing edits file into `dir/NAME/`), reruns
-    /// its FE at the study's settings and returns its table rows as model `model`.
-    pub fn export(&self, designer: &Designer, values: &[f64], name: &str, model: &str, progress: &dyn Progress) -> Result<Vec<TableRow>, ExploreError> {
+    /// its FE at the study's settings and returns its table rows as model `model` and how its
+    /// solid for FE was made.
+    pub fn export(&self, designer: &Designer, values: &[f64], name: &str, model: &str, progress: &dyn Progress) -> Result<(Vec<TableRow>, UnionReport), ExploreError> {
         let built = designer.build(values)?;
         let out = self.dir.join(name);
         let result = Reconstruction {
@@ -226,7 +233,7 @@ impl StudyContext<'_> {
             limit: built.limit,
         };
         write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
-        let (part, _) = part_solid(model, &result.limit, self.bodies, self.clip)?;
+        let part = part_solid(model, &result.limit, self.bodies, self.clip, Some(self.left_out))?;
         if !self.bodies.is_empty() || part.report.part.resolved {
             write_stl(out.join("union.stl"), &part.solid, StlFormat::Binary)?;
         }
@@ -246,7 +253,7 @@ impl StudyContext<'_> {
         let cases = part_fe(&self.study.fe_model, &part.solid, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
         let contained = containment(&part.union, self.space, CONTAINMENT_SAMPLES);
-        Ok(rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())))
+        Ok((rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())), part.report))
     }
 }
 
@@ -265,6 +272,8 @@ pub fn check_groups(study: &LoadedStudy, cage: &medialcad_cage::Cage) -> Result<
 #[derive(Debug, Clone, Default)]
 pub struct ReportPart {
     pub rows: Vec<TableRow>,
+    /// How the solids for FE of the designs added were made, by model name.
+    pub solids: Vec<(String, UnionReport)>,
     pub markdown: String,
     pub figures: Vec<(String, PathBuf)>,
 }
@@ -429,7 +438,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     }
     let export_start = Instant::now();
     progress.begin("optimized design", None);
-    let rows = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
+    let (rows, solid) = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
     progress.end();
     let timings = Timings {
         evaluations: found.history.len(),
@@ -485,7 +494,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     if !timings.failures.is_empty() {
         let _ = writeln!(md, "\n{} evaluations failed (the first: {}); all are listed in `optimization.json`.", timings.failures.len(), timings.failures[0].1);
     }
-    Ok(ReportPart { rows, markdown: md, figures: vec![("Optimization: objective per evaluation and best feasible so far".into(), plot_path)] })
+    Ok(ReportPart { rows, solids: vec![("optimized".to_string(), solid)], markdown: md, figures: vec![("Optimization: objective per evaluation and best feasible so far".into(), plot_path)] })
 }
 
 /// Objective per evaluation and the best feasible objective so far.

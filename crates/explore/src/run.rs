@@ -25,7 +25,7 @@ use serde::Serialize;
 use crate::containment::{containment, Containment, SpaceShape};
 use crate::kept::RegionCoverage;
 use crate::nondesign::{non_design, non_design_markdown};
-use crate::union::{fe_solid, FeSolid};
+use crate::union::part_solid;
 use crate::pictures;
 use crate::pipeline::{prepare_surface, reconstruct, write_reconstruction, ReconstructOptions};
 use crate::study::{DesignSpace, LoadedStudy};
@@ -158,8 +158,9 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     progress.end();
     progress.begin("solids for FE", None);
     let clip = study.study.fe.clip_reconstruction.then_some(&space_surface);
-    let (proposal_solid, proposal_fills) = part_solid("proposal", &surface.repaired, &nd.bodies[..nd.given], None)?;
-    let (reconstruction_solid, reconstruction_fills) = part_solid("reconstruction", &result.limit, &nd.bodies, clip)?;
+    let proposal_solid = part_solid("proposal", &surface.repaired, &nd.bodies[..nd.given], None, None)?;
+    let reconstruction_solid = part_solid("reconstruction", &result.limit, &nd.bodies, clip, None)?;
+    let left_out: Vec<String> = reconstruction_solid.report.unjoined_bodies.iter().map(|(b, _)| b.clone()).collect();
     let (proposal_part, reconstruction_part) = (&proposal_solid.solid, &reconstruction_solid.solid);
     if !nd.bodies.is_empty() || reconstruction_solid.report.part.resolved {
         write_stl(dir.join("reconstruction/union.stl"), reconstruction_part, StlFormat::Binary)?;
@@ -179,19 +180,17 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let proposal = rows("proposal", &fe("proposal", proposal_part)?, space_volume, &proposal_containment, None);
     let reconstruction = rows("reconstruction", &fe("reconstruction", reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
-    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, clip, reconstruction: &result, options: &options, element_size, rows: &all };
+    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, left_out: &left_out, clip, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
     all.extend(extras.iter().flat_map(|e| e.rows.clone()));
 
     progress.begin("report", None);
     write_table_csv(&dir.join("table.csv"), &all)?;
-    let solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
+    let mut solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
+    solids.extend(extras.iter().flat_map(|e| e.solids.clone()));
     let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd);
     markdown.push_str("\nSolids for FE (manifold-rust Booleans):\n\n");
     solids.iter().for_each(|(name, r)| markdown.push_str(&r.markdown(name)));
-    for (name, filled) in [("proposal", &proposal_fills), ("reconstruction", &reconstruction_fills)].into_iter().filter(|(_, f)| !f.is_empty()) {
-        let _ = writeln!(markdown, "- {name}: {} lie inside it (at most {:.0} % of their volume outside), so they are not joined for FE.", filled.join(", "), 100.0 * FILLED_BODY);
-    }
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
     write_text(&dir.join("table.md"), &markdown)?;
     let mut figures = pictures::study_pictures(&dir, &surface.repaired, &result, &all)?;
@@ -205,32 +204,6 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, solids, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
-}
-
-/// A non-design body is joined to a part for FE only when more than this fraction of its
-/// volume lies outside the part (sampled, [`containment`]): a kept plate that the part already
-/// fills adds nothing to the solid but its faces on and within micrometres of the part's (the
-/// cantilever's plates 0.02 mm3 of 10, the reconstruction's rounded end faces within 0.005 mm
-/// of theirs), steps TetGen refines down to their height (the reconstruction at 1 mm: 210k tets
-/// with the plates, 78k without).
-pub(crate) const FILLED_BODY: f64 = 0.01;
-
-/// Samples of the volume of a body outside a part ([`FILLED_BODY`]).
-const FILLED_SAMPLES: usize = 20_000;
-
-/// The part made one solid for FE ([`fe_solid`]) with the bodies it does not fill
-/// ([`FILLED_BODY`]), and the names of those it fills.
-pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>) -> Result<(FeSolid, Vec<String>), ExploreError> {
-    let inside = if bodies.is_empty() { None } else { Some(SpaceShape::Surface(TriangleBvh::new(part))) };
-    let (mut filled, mut joined) = (Vec::new(), Vec::new());
-    for (body_name, body) in bodies {
-        if inside.as_ref().is_some_and(|shape| containment(body, shape, FILLED_SAMPLES).outside_fraction <= FILLED_BODY) {
-            filled.push(body_name.clone());
-        } else {
-            joined.push((body_name.clone(), body.clone()));
-        }
-    }
-    Ok((fe_solid(name, part, &joined, clip)?, filled))
 }
 
 /// FE of one part at the study's element size: the part is remeshed once to it (so that every

@@ -157,5 +157,5 @@ pub fn run_sweep(context: &StudyContext, spec: &SweepSpec, progress: &dyn Progre
     let plot = line_plot(&series, "Sweep: worst k ratio", &labels[0], "worst k ratio", false, (700, 420));
     let path = context.dir.join("sweep.png");
     plot.write_png(&path).map_err(|e| ExploreError::Input(e.to_string()))?;
-    Ok(ReportPart { rows: Vec::new(), markdown: md, figures: vec![("Sweep: worst k ratio over the load cases".into(), path)] })
+    Ok(ReportPart { rows: Vec::new(), solids: Vec::new(), markdown: md, figures: vec![("Sweep: worst k ratio over the load cases".into(), path)] })
 }

@@ -26,6 +26,7 @@ use medialcad_mesh::union_find::UnionFind;
 use medialcad_mesh::TriMesh;
 use serde::Serialize;
 
+use crate::containment::{sampled_outside, SpaceShape};
 use crate::ExploreError;
 
 /// What [`resolve_part`] did to one part.
@@ -53,12 +54,18 @@ pub struct UnionReport {
     pub clipped_volume: f64,
     /// Pieces of the (clipped) part joined with the bodies.
     pub pieces: usize,
-    /// Volumes of the pieces dropped because they are not joined to the largest one (FE needs
-    /// one body), largest first.
+    /// Volumes of the pieces (positive ones) dropped because they are not joined to the
+    /// largest one (FE needs one body), largest first.
     pub dropped: Vec<f64>,
-    /// Volumes (positive) of the enclosed cavities filled because they are below
-    /// [`CAVITY_FILL`] of the solid's volume, largest first.
+    /// Volumes (positive) of the enclosed cavities filled, together at most [`CAVITY_FILL`] of
+    /// the solid's volume, largest first.
     pub filled_cavities: Vec<f64>,
+    /// Non-design bodies not joined because the part fills them ([`part_solid`]), each with the
+    /// sampled fraction of its volume outside the part.
+    pub unjoined_bodies: Vec<(String, f64)>,
+    /// Warnings and fallbacks of the steps above (dropped pieces above [`DROPPED_WARNING`], a
+    /// clipped volume measured on the moved bodies, a frozen left-out body the part no longer fills).
+    pub notes: Vec<String>,
     /// Volume of the solid for FE.
     pub volume: f64,
     /// Crossing triangle pairs of the solid for FE ([`self_intersections`]).
@@ -81,7 +88,7 @@ impl UnionReport {
         } else {
             format!("clean ({} pieces)", p.pieces)
         };
-        format!(
+        let mut md = format!(
             "- {name}: {resolution}; clipped to the design space {:.1}; joined with the bodies: {} pieces; repaired for FE: {}, {}; solid for FE V {:.1}, {} crossing triangle pairs\n",
             self.clipped_volume,
             self.pieces,
@@ -89,7 +96,13 @@ impl UnionReport {
             volume_list("enclosed cavity filled", "enclosed cavities filled", &self.filled_cavities),
             self.volume,
             self.self_intersections
-        )
+        );
+        if !self.unjoined_bodies.is_empty() {
+            let each: Vec<String> = self.unjoined_bodies.iter().map(|(b, f)| format!("{b} ({:.2} % outside)", 100.0 * f)).collect();
+            md.push_str(&format!("- {name}: {} lie inside it (at most {:.0} % of their volume outside when decided), so they are not joined for FE.\n", each.join(", "), 100.0 * FILLED_BODY));
+        }
+        self.notes.iter().for_each(|n| md.push_str(&format!("- **{name}: {n}**\n")));
+        md
     }
 }
 
@@ -128,6 +141,7 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
         union_all(&parts)
     };
     let union = join(&resolved)?;
+    let mut notes = Vec::new();
     let (joined, clipped_volume) = match clip {
         Some(space) => {
             let space = crate::boundary::flatten_planes(space);
@@ -136,7 +150,10 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
             // their area inside the space times that): the clip is measured on the bodies as given.
             let exact = match bodies.is_empty() {
                 true => inside.signed_volume(),
-                false => boolean_solid(&[(name, &union), ("design space", &space)], OpType::Intersect)?.1.volume(),
+                false => boolean_solid(&[(name, &union), ("design space", &space)], OpType::Intersect).map(|(_, s)| s.volume()).unwrap_or_else(|e| {
+                    notes.push(format!("clipped volume measured on the bodies moved out (the intersection of the bodies as given failed: {e})"));
+                    inside.signed_volume()
+                }),
             };
             (inside, union.signed_volume() - exact)
         }
@@ -145,16 +162,58 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
     let joined = split_pinched_vertices(&joined);
     let all = pieces(&joined);
     let body = one_body(&joined, &all);
+    let volume = body.solid.signed_volume();
+    let dropped: f64 = body.dropped.iter().sum();
+    if dropped > DROPPED_WARNING * volume {
+        notes.push(format!("warning: detached pieces dropped are {:.1} % of the solid's volume (above {:.0} %); the FE solid misses part of the design", 100.0 * dropped / volume, 100.0 * DROPPED_WARNING));
+    }
     let report = UnionReport {
         part: part_report,
         clipped_volume,
         pieces: all.iter().filter(|p| p.volume > 0.0).count(),
         dropped: body.dropped,
         filled_cavities: body.filled,
-        volume: body.solid.signed_volume(),
+        unjoined_bodies: Vec::new(),
+        notes,
+        volume,
         self_intersections: self_intersections(&body.solid),
     };
     Ok(FeSolid { union, solid: body.solid, report })
+}
+
+/// A non-design body is joined to a part for FE only when more than this fraction of its
+/// volume lies outside the part (sampled, [`sampled_outside`]): a kept plate that the part
+/// already fills adds nothing to the solid but its faces on and within micrometres of the part's
+/// (the cantilever's plates 0.02 mm3 of 10, the reconstruction's rounded end faces within
+/// 0.005 mm of theirs), steps TetGen refines down to their height (the reconstruction at 1 mm:
+/// 210k tets with the plates, 78k without).
+pub const FILLED_BODY: f64 = 0.01;
+
+/// Samples of the volume of a body outside a part ([`FILLED_BODY`]).
+const FILLED_SAMPLES: usize = 20_000;
+
+/// The part made one solid for FE ([`fe_solid`]) with the bodies it does not fill; the others are
+/// listed in the report with their sampled outside fraction. Which bodies are left out is decided
+/// here ([`FILLED_BODY`]) unless `left_out` names them (a decision frozen on another part; a body
+/// this part no longer fills gets a note).
+pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>, left_out: Option<&[String]>) -> Result<FeSolid, ExploreError> {
+    let measured = |body_name: &String| left_out.is_none_or(|names| names.contains(body_name));
+    let inside = bodies.iter().any(|(b, _)| measured(b)).then(|| SpaceShape::Surface(TriangleBvh::new(part)));
+    let outside = |body: &TriMesh| inside.as_ref().map_or(1.0, |shape| sampled_outside(body, shape, FILLED_SAMPLES).1);
+    let (mut unjoined, mut joined) = (Vec::new(), Vec::new());
+    for (body_name, body) in bodies {
+        let fraction = measured(body_name).then(|| outside(body)).filter(|&f| left_out.is_some() || f <= FILLED_BODY);
+        match fraction {
+            Some(f) => unjoined.push((body_name.clone(), f)),
+            None => joined.push((body_name.clone(), body.clone())),
+        }
+    }
+    let mut solid = fe_solid(name, part, &joined, clip)?;
+    for (body_name, f) in unjoined.iter().filter(|(_, f)| *f > FILLED_BODY) {
+        solid.report.notes.push(format!("{body_name} is left out as decided on the reconstruction, but {:.2} % of it lies outside this part (above {:.0} %)", 100.0 * f, 100.0 * FILLED_BODY));
+    }
+    solid.report.unjoined_bodies = unjoined;
+    Ok(solid)
 }
 
 /// Bodies are moved out by this fraction of the diagonal (and up to twice it) before the clip.
@@ -457,10 +516,14 @@ pub fn pieces(mesh: &TriMesh) -> Vec<Piece> {
     out
 }
 
-/// Enclosed cavities below this fraction of the solid's volume are filled for FE: a void that
-/// small changes the stiffness by the order of its volume fraction (the dilute-void estimate),
-/// far below the FE's discretization error, and TetGen meshes one body without cavities.
+/// Enclosed cavities are filled for FE, smallest first, while together they are at most this
+/// fraction of the solid's volume (with every cavity): voids that small change the stiffness by
+/// the order of their volume fraction (the dilute-void estimate), far below the FE's
+/// discretization error, and TetGen meshes one body without cavities.
 pub const CAVITY_FILL: f64 = 1e-3;
+
+/// Detached pieces dropped above this fraction of the solid's volume are a warning in the report.
+pub const DROPPED_WARNING: f64 = 0.01;
 
 /// The solid for FE made from the pieces of a mesh ([`one_body`]) and what was left out.
 struct OneBody {
@@ -471,10 +534,11 @@ struct OneBody {
     filled: Vec<f64>,
 }
 
-/// One closed body for FE: the largest piece with the enclosed cavities (pieces of negative
-/// volume whose first vertex has a winding number above 1/2 in it) of at least [`CAVITY_FILL`]
-/// of its volume; smaller cavities are filled (left out), and the other pieces, which the largest
-/// does not hold, are dropped.
+/// One closed body for FE: the largest piece with its enclosed cavities (pieces of negative
+/// volume whose first vertex has a winding number above 1/2 in it), the smallest of which are
+/// filled (left out) while together at most [`CAVITY_FILL`] of the solid's volume (the largest
+/// piece less every cavity); the other pieces, which the largest does not hold, are dropped (and
+/// listed when of positive volume: a cavity of a dropped piece goes with it).
 fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let Some(main) = (0..all.len()).max_by(|&a, &b| all[a].volume.total_cmp(&all[b].volume).then(b.cmp(&a))) else {
         return OneBody { solid: mesh.clone(), dropped: Vec::new(), filled: Vec::new() };
@@ -482,12 +546,18 @@ fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let submesh = |i: usize| TriMesh::new(mesh.positions.clone(), all[i].faces.iter().map(|&f| mesh.triangles[f]).collect());
     let outer = TriangleBvh::new(&submesh(main));
     let enclosed = |i: usize| all[i].volume < 0.0 && outer.contains(mesh.positions[mesh.triangles[all[i].faces[0]][0] as usize]);
-    let (mut kept, mut dropped, mut filled) = (vec![main], Vec::new(), Vec::new());
-    for i in (0..all.len()).filter(|&i| i != main) {
-        match enclosed(i) {
-            true if -all[i].volume >= CAVITY_FILL * all[main].volume => kept.push(i),
-            true => filled.push(-all[i].volume),
-            false => dropped.push(all[i].volume),
+    let (mut cavities, others): (Vec<usize>, Vec<usize>) = (0..all.len()).filter(|&i| i != main).partition(|&i| enclosed(i));
+    let mut dropped: Vec<f64> = others.into_iter().map(|i| all[i].volume).filter(|&v| v > 0.0).collect();
+    cavities.sort_by(|&a, &b| all[b].volume.total_cmp(&all[a].volume).then(a.cmp(&b)));
+    let limit = CAVITY_FILL * (all[main].volume + cavities.iter().map(|&i| all[i].volume).sum::<f64>());
+    let (mut kept, mut filled, mut total) = (vec![main], Vec::new(), 0.0);
+    for i in cavities {
+        match total - all[i].volume <= limit {
+            true => {
+                total -= all[i].volume;
+                filled.push(-all[i].volume);
+            }
+            false => kept.push(i),
         }
     }
     let mut faces: Vec<usize> = kept.iter().flat_map(|&i| all[i].faces.iter().copied()).collect();

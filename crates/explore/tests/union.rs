@@ -3,7 +3,7 @@
 //! checked against box volumes.
 
 use glam::DVec3;
-use medialcad_explore::union::{fe_solid, pieces, resolve_part, split_pinched_vertices, CAVITY_FILL};
+use medialcad_explore::union::{fe_solid, part_solid, pieces, resolve_part, split_pinched_vertices, union_all, CAVITY_FILL, DROPPED_WARNING, FILLED_BODY};
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
@@ -90,6 +90,61 @@ fn a_cube_with_a_small_cavity_becomes_one_body() {
     let (_, check) = check_and_repair(&fe.solid, &RepairOptions::default()).expect("checked");
     assert_eq!(check.bodies.len(), 1, "{:?}", check.bodies);
     assert!((fe.solid.signed_volume() - 1000.0).abs() < 1e-9 && fe.report.filled_cavities.len() == 1, "{:?}", fe.report);
+}
+
+/// Eight 0.5 mm cavities in a 10 mm cube, each far below [`CAVITY_FILL`] of the volume but
+/// together above it (8 x 0.125 = 1 > 1e-3 x 999): seven are filled and the last kept, so the
+/// solid for FE has V = 1000 - 0.125.
+#[test]
+fn the_filled_cavities_together_stay_below_the_limit() {
+    let mut part = box_mesh(DVec3::ZERO, DVec3::splat(10.0));
+    for i in 0..8 {
+        let lo = DVec3::new(1.0 + i as f64, 2.0, 2.0);
+        part = both(&part, &cavity(lo, lo + DVec3::splat(0.5)));
+    }
+    const { assert!(7.0 * 0.125 <= CAVITY_FILL * 999.0 && 8.0 * 0.125 > CAVITY_FILL * 999.0) };
+    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let r = &fe.report;
+    assert_eq!(r.filled_cavities.len(), 7, "{r:?}");
+    assert!((fe.solid.signed_volume() - 999.875).abs() < 1e-9, "{r:?}");
+}
+
+/// A detached 3 mm cube (27 of 1000, above [`DROPPED_WARNING`]) with a cavity of its own: it is
+/// dropped with its volume (the cavity goes with it, not listed as a negative piece), and the
+/// report warns.
+#[test]
+fn a_large_dropped_piece_is_a_warning_and_its_cavity_is_not_listed() {
+    let detached = both(&box_mesh(DVec3::splat(12.0), DVec3::splat(15.0)), &cavity(DVec3::splat(13.0), DVec3::splat(13.5)));
+    let part = both(&box_mesh(DVec3::ZERO, DVec3::splat(10.0)), &detached);
+    const { assert!(26.875 > DROPPED_WARNING * 1000.0) };
+    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let r = &fe.report;
+    assert!(r.dropped.len() == 1 && (r.dropped[0] - 27.0).abs() < 1e-9, "{r:?}");
+    assert!(r.notes.iter().any(|n| n.contains("warning: detached pieces dropped")), "{r:?}");
+    assert!(r.markdown("cube").contains("**cube: warning"), "{}", r.markdown("cube"));
+}
+
+/// A U-shaped part (a 3 x 1 x 0.5 base with two 1 mm posts up to z = 1) and a plate across the
+/// notch between the posts (x 0.5 to 2.5, z 0.6 to 0.9): every plate vertex lies inside a post,
+/// yet half its volume (1 x 0.6 x 0.3) is in the notch, so it is joined: V = 2.5 + 0.18. Frozen
+/// as left out (a decision made on another part), it is not joined and the report says that it
+/// no longer lies inside.
+#[test]
+fn a_plate_spanning_a_notch_is_joined() {
+    let base = box_mesh(DVec3::ZERO, DVec3::new(3.0, 1.0, 0.5));
+    let left = box_mesh(DVec3::ZERO, DVec3::new(1.0, 1.0, 1.0));
+    let right = box_mesh(DVec3::new(2.0, 0.0, 0.0), DVec3::new(3.0, 1.0, 1.0));
+    let part = union_all(&[("base", &base), ("left", &left), ("right", &right)]).expect("U");
+    assert!((part.signed_volume() - 2.5).abs() < 1e-9);
+    let plate = box_mesh(DVec3::new(0.5, 0.2, 0.6), DVec3::new(2.5, 0.8, 0.9));
+    let bodies = vec![("plate".to_string(), plate)];
+    let fe = part_solid("U", &part, &bodies, None, None).expect("solid");
+    assert!(fe.report.unjoined_bodies.is_empty(), "{:?}", fe.report);
+    assert!((fe.solid.signed_volume() - 2.68).abs() < 1e-9, "{}", fe.solid.signed_volume());
+    let frozen = part_solid("U", &part, &bodies, None, Some(&["plate".to_string()])).expect("solid");
+    let (name, outside) = &frozen.report.unjoined_bodies[0];
+    assert!(name == "plate" && (outside - 0.5).abs() < 0.05 && *outside > FILLED_BODY, "{:?}", frozen.report);
+    assert!((frozen.solid.signed_volume() - 2.5).abs() < 1e-9 && frozen.report.notes.len() == 1, "{:?}", frozen.report);
 }
 
 /// A closed box whose faces are `n` x `n` grids of triangles, the top face's inner vertices

@@ -179,8 +179,10 @@ pub struct Designer<'a> {
     pub model: FeModel,
     pub element_size: f64,
     pub space: &'a SpaceShape,
-    /// Non-design bodies joined to every design for FE and containment (those it does not fill).
+    /// Non-design bodies joined to every design for FE and containment, but for `left_out`.
     pub bodies: &'a [(String, TriMesh)],
+    /// The bodies the reconstruction fills, left out of every design (the decision frozen).
+    pub left_out: &'a [String],
     /// The design-space surface every design is clipped to before FE, when the study asks.
     pub clip: Option<&'a TriMesh>,
     pub containment_samples: usize,
@@ -209,7 +211,7 @@ impl Designer<'_> {
     /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
         let start = Instant::now();
-        let (part, _) = crate::run::part_solid("design", &built.limit, self.bodies, self.clip)?;
+        let part = crate::union::part_solid("design", &built.limit, self.bodies, self.clip, Some(self.left_out))?;
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
