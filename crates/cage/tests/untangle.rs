@@ -11,20 +11,25 @@ fn bow_tie() -> (Vec<DVec2>, Vec<Vec<u32>>) {
     (points, vec![vec![0, 1, 2, 3, 4]])
 }
 
-#[test]
-fn the_crossing_point_leaves_the_loop_and_the_square_is_meshed() {
-    let (points, loops) = bow_tie();
-    assert_eq!(untangle_loops(&points, &loops), vec![vec![0, 1, 2, 4]]);
+/// Total area of the quads `mesh_domain` makes from the loops (edge midpoints as new points).
+fn meshed_area(points: &[DVec2], loops: &[Vec<u32>]) -> f64 {
     let midpoint = |a: u32, b: u32| 0.5 * (points[a as usize] + points[b as usize]);
-    let quads = mesh_domain(&points, &loops, 20.0, &midpoint).expect("the untangled loop meshes");
-    let area: f64 = quads
+    let quads = mesh_domain(points, loops, 20.0, &midpoint).expect("the loops mesh");
+    quads
         .quads
         .iter()
         .map(|q| {
             let p = q.map(|v| quads.positions[v as usize]);
             0.5 * ((p[2] - p[0]).perp_dot(p[3] - p[1])).abs()
         })
-        .sum();
+        .sum()
+}
+
+#[test]
+fn the_crossing_point_leaves_the_loop_and_the_square_is_meshed() {
+    let (points, loops) = bow_tie();
+    assert_eq!(untangle_loops(&points, &loops), vec![vec![0, 1, 2, 4]]);
+    let area = meshed_area(&points, &loops);
     assert!((area - 100.0).abs() < 1e-9, "meshed area {area}, the square's is 100");
 }
 
@@ -51,15 +56,6 @@ fn a_hole_crossing_the_outline_is_filled() {
     ];
     let loops = vec![vec![0, 1, 2, 3], vec![4, 5, 6, 7]];
     assert_eq!(untangle_loops(&points, &loops), vec![vec![0, 1, 2, 3]]);
-    let midpoint = |a: u32, b: u32| 0.5 * (points[a as usize] + points[b as usize]);
-    let quads = mesh_domain(&points, &loops, 20.0, &midpoint).expect("the square meshes without the hole");
-    let area: f64 = quads
-        .quads
-        .iter()
-        .map(|q| {
-            let p = q.map(|v| quads.positions[v as usize]);
-            0.5 * ((p[2] - p[0]).perp_dot(p[3] - p[1])).abs()
-        })
-        .sum();
+    let area = meshed_area(&points, &loops);
     assert!((area - 100.0).abs() < 1e-9, "meshed area {area}, the square's is 100");
 }
