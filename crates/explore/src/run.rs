@@ -212,10 +212,13 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
 /// volume-keeping, so that rounded rims keep their volume (the cantilever reconstruction lost
 /// 10.8 % at 1.5 mm uniformly, 0.9 % so) at about the uniform surface's tet count; then
 /// tet-meshed and solved; the results per load case, written into `out_dir`. A surface TetGen
-/// cannot mesh is an error naming the cause.
+/// cannot mesh is an error naming the cause. The remesh's volume record goes to
+/// `out_dir/remesh.txt`.
 pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<Vec<CaseResult>, ExploreError> {
-    let surface = isotropic_remesh(mesh, &RemeshOptions::for_tet_mesh(element_size))?.mesh;
-    Ok(run_fe(model, &[("design".to_string(), surface)], out_dir, progress)?.cases)
+    let remeshed = isotropic_remesh(mesh, &RemeshOptions::for_tet_mesh(element_size))?;
+    let cases = run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress)?.cases;
+    write_text(&out_dir.join("remesh.txt"), &format!("FE surface {}\n", remeshed.volume))?;
+    Ok(cases)
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.
