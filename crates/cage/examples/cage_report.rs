@@ -2,14 +2,14 @@
 //! bundled top3d cantilever and SimJEB designs, or the files given), repair, remesh and MAT at
 //! the CLI defaults, the automatic cage, its face count against the remeshed triangles and the
 //! two directions of the swept-ball Hausdorff distance as fractions of the bbox diagonal (and,
-//! printed, where each is found).
+//! printed, where each is found and the cage's notes: holes meshed over, rim vertices moved).
 //! Writes `reports/cage_acceptance.csv`. Run: `cargo run --release -p medialcad-cage --example
 //! cage_report [FILE...]`.
 
 use std::path::PathBuf;
 use std::time::Instant;
 
-use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, CageOptions, HausdorffOptions};
+use medialcad_cage::{build_cage, cage_hausdorff, cage_notes, cage_stats, CageOptions, HausdorffOptions};
 use medialcad_medial::{medial_axis, MedialOptions};
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::io::read_tri_mesh;
@@ -61,6 +61,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{line}");
         let [at_envelope, at_proposal] = d.worst;
         println!("  farthest: ball envelope point {at_envelope:.2} from the proposal, proposal point {at_proposal:.2} from the balls");
+        for note in cage_notes(&cage) {
+            println!("  note: {note}");
+        }
         csv.push_str(&line);
         csv.push('\n');
     }

@@ -197,6 +197,9 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
         let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
         edge = e;
         sheet_cage = finish(with_tubes(pruned, &kept, path.mesh, path.groups, edge, lone, options))?;
+        if let Some(cage) = &mut sheet_cage {
+            cage.filled_holes = path.filled_holes;
+        }
         let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
         match budget {
             Some(n) if faces > n && attempts < BUDGET_ATTEMPTS => sized.size = CageSize::EdgeLength(edge * coarsening(faces, n)),
@@ -280,12 +283,14 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     if path.mesh.faces.is_empty() {
         return Ok(None);
     }
-    let (mut mesh, mut groups) = (path.mesh, path.groups);
-    untangle(&mut mesh, normal);
+    let (mut mesh, mut groups, filled_holes) = (path.mesh, path.groups, path.filled_holes);
+    let rim_moves = untangle(&mut mesh, normal);
     remove_doublets(&mut mesh, &mut groups);
     let mut cage = map_radii(mesh, groups, &mid, &options.radius)?;
     let hint = RimHint { rectangular: true, reach: options.slab_rim_reach };
     cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
+    cage.filled_holes = filled_holes;
+    cage.rim_moves = rim_moves;
     Ok(Some(cage))
 }
 

@@ -22,16 +22,39 @@ pub struct PlanarQuads {
     /// For every split boundary segment `[a, b]` (coarse point indices, a < b), its midpoint
     /// vertex: the caller supplies these points (see [`mesh_domain`]).
     pub boundary_midpoints: BTreeMap<[u32; 2], u32>,
+    /// The hole loops [`untangle_loops`] dropped (meshed over), as given.
+    pub filled_holes: Vec<Vec<u32>>,
+}
+
+/// The loops of [`untangle_loops`] and the hole loops it dropped.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Untangled {
+    /// The loops left (empty ones removed), in the given order.
+    pub loops: Vec<Vec<u32>>,
+    /// The dropped hole loops, as given: the domain covers them.
+    pub dropped_holes: Vec<Vec<u32>>,
 }
 
 /// Meshes the region inside `loops` (closed polygons over `points`, even-odd rule) with
 /// triangles of area at most `max_area` before pairing; `midpoint(a, b)` returns the position of
 /// the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Points that
-/// make the loops cross are left off them first ([`untangle_loops`]). Returns `None` when the loops
-/// still cannot be triangulated.
-pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
+/// make the loops cross are left off them first ([`untangle_loops`], never the points flagged in
+/// `keep`); the hole loops it drops are listed in [`PlanarQuads::filled_holes`]. Returns `None`
+/// when the loops still cannot be triangulated.
+pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], keep: &[bool], max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
+    mesh_untangled(points, untangle_loops(points, loops, keep), max_area, midpoint).or_else(|| {
+        // Loops that cross through kept points only: leaving one of them off (the other sheets
+        // on it then meet this one at a vertex it lacks) beats failing the sheet, which drops
+        // it to the tubes (SimJEB 40 and 440 lose sheets: proposal to balls 2.6 -> 5.0 % and
+        // 2.0 -> 6.5 % of the diagonal).
+        (!keep.is_empty()).then(|| mesh_untangled(points, untangle_loops(points, loops, &[]), max_area, midpoint)).flatten()
+    })
+}
+
+/// [`mesh_domain`] of loops already untangled.
+fn mesh_untangled(points: &[DVec2], untangled: Untangled, max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
     let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
-    let loops = &untangle_loops(points, loops);
+    let loops = &untangled.loops;
     let mut edges = Vec::new();
     for lp in loops {
         for k in 0..lp.len() {
@@ -64,6 +87,7 @@ pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint
     let polygons = pair_triangles(&positions, &triangles, &is_constraint);
     let mut quads = split_into_quads(positions, &polygons, points.len() as u32, midpoint);
     relax_interior(&mut quads, points.len(), SMOOTHING_ITERATIONS);
+    quads.filled_holes = untangled.dropped_holes;
     Some(quads)
 }
 
@@ -72,8 +96,12 @@ pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], max_area: f64, midpoint
 /// the end points of the first crossing pair (loops keep three points) and the hole loops in it
 /// (any but the loop of largest area: a bolt hole whose coarse polygon pokes through a coarse
 /// outline), the one whose removal leaves the fewest crossings goes, the one changing the
-/// domain's area least among equals; removed points stay vertices of the triangulation.
-pub fn untangle_loops(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
+/// domain's area least among equals; removed points stay vertices of the triangulation. Points
+/// flagged in `keep` (a junction chain's points, which the other sheets on the chain share) are
+/// never removed, nor the holes through them.
+pub fn untangle_loops(points: &[DVec2], loops: &[Vec<u32>], keep: &[bool]) -> Untangled {
+    let kept = |v: u32| keep.get(v as usize).copied().unwrap_or(false);
+    let given = loops;
     let mut loops: Vec<Vec<u32>> = loops.to_vec();
     let p = |v: u32| points[v as usize];
     let area = |lp: &Vec<u32>| 0.5 * (0..lp.len()).map(|k| p(lp[k]).perp_dot(p(lp[(k + 1) % lp.len()]))).sum::<f64>().abs();
@@ -82,8 +110,12 @@ pub fn untangle_loops(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
         let crossings = crossing_segments(points, &loops);
         let Some(&(first, second)) = crossings.first() else { break };
         // Candidates: (loop, Some(point index)) removes a point, (loop, None) the whole hole.
-        let mut candidates: Vec<(usize, Option<usize>)> = [first, second].into_iter().flat_map(|(l, k)| [(l, Some(k)), (l, Some((k + 1) % loops[l].len()))]).filter(|&(l, _)| loops[l].len() > 3).collect();
-        candidates.extend([first.0, second.0].into_iter().filter(|&l| Some(l) != outer).map(|l| (l, None)));
+        let mut candidates: Vec<(usize, Option<usize>)> = [first, second]
+            .into_iter()
+            .flat_map(|(l, k)| [(l, Some(k)), (l, Some((k + 1) % loops[l].len()))])
+            .filter(|&(l, k)| loops[l].len() > 3 && k.is_some_and(|k| !kept(loops[l][k])))
+            .collect();
+        candidates.extend([first.0, second.0].into_iter().filter(|&l| Some(l) != outer && !loops[l].iter().any(|&v| kept(v))).map(|l| (l, None)));
         let mut best: Option<(usize, f64, Vec<Vec<u32>>)> = None;
         for (l, k) in candidates {
             let mut trial = loops.clone();
@@ -109,8 +141,9 @@ pub fn untangle_loops(points: &[DVec2], loops: &[Vec<u32>]) -> Vec<Vec<u32>> {
             _ => break,
         }
     }
+    let dropped_holes = (0..loops.len()).filter(|&l| loops[l].is_empty() && !given[l].is_empty()).map(|l| given[l].clone()).collect();
     loops.retain(|lp| !lp.is_empty());
-    loops
+    Untangled { loops, dropped_holes }
 }
 
 /// Pairs of loop segments `((loop, k), (loop, k))` (segment k runs from point k to k + 1) that
@@ -265,5 +298,5 @@ fn split_into_quads(mut positions: Vec<DVec2>, polygons: &[Vec<u32>], n_boundary
             quads.push([v, mid(v, next), c, mid(prev, v)]);
         }
     }
-    PlanarQuads { positions, quads, boundary_midpoints }
+    PlanarQuads { positions, quads, boundary_midpoints, filled_holes: Vec::new() }
 }

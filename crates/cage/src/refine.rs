@@ -57,5 +57,7 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         radii,
         vertex_group,
         rim_hints: cage.rim_hints.clone(),
+        filled_holes: cage.filled_holes.clone(),
+        rim_moves: cage.rim_moves.clone(),
     }
 }

@@ -5,7 +5,7 @@
 //! meeting at straight junctions (the analytic plate and Y); a sheet whose loops cannot be
 //! triangulated in its mean plane fails and is left to the tubes.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::{DVec2, DVec3};
 use medialcad_medial::MedialMesh;
@@ -19,6 +19,7 @@ use crate::polyline::{corners, fair, length, resample_keeping};
 use crate::quads::mesh_domain;
 use crate::settle::LocalPlanes;
 use crate::sheets::{mean_normal, Segmentation, Sheet};
+use crate::types::FilledHole;
 use crate::CageError;
 
 /// Faces of a quad mesh per unit area, times the squared edge length: a triangle of side `2 L`
@@ -124,11 +125,13 @@ fn curve_vertices(curves: &Curves, points: &[DVec3], ends: Option<[u32; 2]>, n: 
         .collect()
 }
 
-/// The sheets' quads: mesh, vertex groups, and the sheets that could not be meshed.
+/// The sheets' quads: mesh, vertex groups, the sheets that could not be meshed and the hole
+/// loops meshed over.
 pub(crate) struct Assembled {
     pub mesh: PolyMesh,
     pub groups: Vec<u32>,
     pub failed: Vec<usize>,
+    pub filled_holes: Vec<FilledHole>,
 }
 
 /// Builds every sheet's quads at quad edge length `edge`, one group per meshed sheet; a sheet
@@ -140,6 +143,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
     let mut faces = Vec::new();
     let mut face_group = Vec::new();
     let mut failed = Vec::new();
+    let mut filled_holes = Vec::new();
     let mut names: Vec<String> = Vec::new();
     for (s, sheet) in seg.sheets.iter().enumerate() {
         let g = names.len() as u32;
@@ -202,11 +206,15 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
             }
             fine_loops.push(ids);
         }
-        match mesh_sheet(medial, sheet, &fine_loops, edge, g, &mut out) {
-            Ok(quads) => {
+        // The points other sheets share stay on the loops: the chains' and the curve nodes.
+        let shared: BTreeSet<u32> = chain_ids.values().flatten().chain(out.nodes.values()).copied().collect();
+        match mesh_sheet(medial, sheet, &fine_loops, &shared, edge, g, &mut out) {
+            Ok((quads, holes)) => {
                 face_group.extend(std::iter::repeat_n(g, quads.len()));
                 faces.extend(quads);
-                names.push(format!("sheet{g}"));
+                let name = format!("sheet{g}");
+                filled_holes.extend(holes.into_iter().map(|(centre, area)| FilledHole { group: name.clone(), centre: centre.to_array(), area }));
+                names.push(name);
             }
             Err(_) => {
                 out.rollback(mark);
@@ -222,7 +230,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
         group_names: names,
         face_group,
     };
-    Assembled { mesh, groups: out.groups, failed }
+    Assembled { mesh, groups: out.groups, failed, filled_holes }
 }
 
 /// The sheet's loops without noise holes: the loop of largest vector area always stays, other
@@ -242,8 +250,10 @@ fn kept_loops<'a>(sheet: &Sheet, loops: &'a [Vec<Piece>], min_hole_area: f64) ->
 }
 
 /// Quad-meshes one sheet inside its fine loops (cage vertex ids; even positions are the coarse
-/// points) in the sheet's mean plane and lifts new vertices onto the sheet.
-fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], edge: f64, s: u32, out: &mut Vertices) -> Result<Vec<Vec<u32>>, CageError> {
+/// points; the `shared` ids stay on them) in the sheet's mean plane and lifts new vertices onto
+/// the sheet; returns the quads and the hole loops meshed over (centroid, area in the plane).
+#[allow(clippy::type_complexity)]
+fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), CageError> {
     let fail = |why: &str| CageError::SheetMeshing { sheet: s as usize, reason: why.to_string() };
     let normal = mean_normal(&medial.centres, &sheet.triangles);
     if normal == DVec3::ZERO {
@@ -282,8 +292,18 @@ fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], edge:
         Some(&id) => to_2d(positions[id as usize]),
         None => 0.5 * (points[a as usize] + points[b as usize]),
     };
-    let planar = mesh_domain(&points, &loops, 3f64.sqrt() * edge * edge, &midpoint)
+    let keep: Vec<bool> = coarse.iter().map(|id| shared.contains(id)).collect();
+    let planar = mesh_domain(&points, &loops, &keep, 3f64.sqrt() * edge * edge, &midpoint)
         .ok_or_else(|| fail("its boundary loops overlap in the sheet's mean plane"))?;
+    let holes = planar
+        .filled_holes
+        .iter()
+        .map(|lp| {
+            let centre = lp.iter().map(|&v| out.positions[coarse[v as usize] as usize]).sum::<DVec3>() / lp.len() as f64;
+            let area = 0.5 * (0..lp.len()).map(|k| points[lp[k] as usize].perp_dot(points[lp[(k + 1) % lp.len()] as usize])).sum::<f64>().abs();
+            (centre, area)
+        })
+        .collect();
     let bvh = TriangleBvh::new(&TriMesh::new(medial.centres.clone(), sheet.triangles.clone()));
     let mut ids = Vec::with_capacity(planar.positions.len());
     let boundary_mid: BTreeMap<u32, [u32; 2]> = planar.boundary_midpoints.iter().map(|(e, &v)| (v, *e)).collect();
@@ -299,5 +319,5 @@ fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], edge:
         };
         ids.push(id);
     }
-    Ok(planar.quads.iter().map(|q| q.iter().map(|&v| ids[v as usize]).collect()).collect())
+    Ok((planar.quads.iter().map(|q| q.iter().map(|&v| ids[v as usize]).collect()).collect(), holes))
 }

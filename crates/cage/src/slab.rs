@@ -19,6 +19,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::{Curves, Piece, PieceKind};
 use crate::sheets::Segmentation;
+use crate::types::RimMove;
 
 /// Tolerances of [`mid_surface`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -371,8 +372,9 @@ const UNTANGLE_PASSES: usize = 20;
 /// common vertex, which lies outside the outline when a long coarse edge spans a concave
 /// stretch of it next to a short one (a face run's holding edge), or when a coarse edge's
 /// midpoint is a corner of the outline (the cantilever's hole tips): the limit surface of such
-/// a net folds over, and TetGen rejects the folds' slivers.
-pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
+/// a net folds over, and TetGen rejects the folds' slivers. Returns the boundary vertices moved
+/// (they leave the proposal's outline), ascending, as [`RimMove`]s.
+pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) -> Vec<RimMove> {
     let mut edges: BTreeMap<[u32; 2], usize> = BTreeMap::new();
     let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
     for face in &mesh.faces {
@@ -392,6 +394,8 @@ pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
         list.sort_unstable();
         list.dedup();
     }
+    let start = mesh.positions.clone();
+    let mut on_rim_moved: Vec<u32> = Vec::new();
     for _ in 0..UNTANGLE_PASSES {
         let p = &mesh.positions;
         let area = |face: &Vec<u32>| (0..face.len()).map(|k| p[face[k] as usize].cross(p[face[(k + 1) % face.len()] as usize])).sum::<DVec3>().dot(normal);
@@ -410,7 +414,7 @@ pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
             moved.extend((0..m).filter(|&k| turn(k) * sign < 0.0).map(|k| face[k]));
         }
         if moved.is_empty() {
-            return;
+            break;
         }
         moved.sort_unstable();
         moved.dedup();
@@ -424,9 +428,15 @@ pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) {
             })
             .collect();
         for (v, q) in targets {
+            if rim[v as usize].len() == 2 {
+                on_rim_moved.push(v);
+            }
             mesh.positions[v as usize] = q;
         }
     }
+    on_rim_moved.sort_unstable();
+    on_rim_moved.dedup();
+    on_rim_moved.into_iter().map(|v| RimMove { from: start[v as usize].to_array(), to: mesh.positions[v as usize].to_array() }).collect()
 }
 
 #[cfg(test)]
@@ -492,8 +502,10 @@ mod tests {
         let mut mesh = PolyMesh { positions, faces, group_names: vec!["sheet0".into()], face_group: vec![0; 3] };
         assert!(!all_convex(&mesh, DVec3::Y));
         let before = mesh.positions.clone();
-        untangle(&mut mesh, DVec3::Y);
+        let moves = untangle(&mut mesh, DVec3::Y);
         assert!(all_convex(&mesh, DVec3::Y), "{:?}", mesh.positions);
+        // The one outline point moved is reported, from where to where.
+        assert_eq!(moves, vec![RimMove { from: before[4].to_array(), to: mesh.positions[4].to_array() }]);
         // The outline's convex corners and straight midpoints stay; the pulled-in midpoint
         // moves towards its chord (2, 2), into the quads' former hole.
         for v in [0, 1, 2, 3, 5] {

@@ -31,6 +31,10 @@ pub struct CageStats {
     /// Connected pieces of the cage, faces joined across shared edges (1 when every tube strip
     /// and sheet meet along an edge, so the dilated solid is one body).
     pub components: usize,
+    /// The sheet holes the cage covers (see [`crate::types::FilledHole`]).
+    pub filled_holes: Vec<crate::types::FilledHole>,
+    /// Rim vertices moved off the outline (see [`crate::types::RimMove`]).
+    pub rim_moves: Vec<crate::types::RimMove>,
 }
 
 /// The figures of `cage`.
@@ -53,6 +57,8 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         groups: mesh.group_names.len(),
         face_intersections: face_intersections(mesh).len(),
         components: face_components(&edges, mesh.faces.len()),
+        filled_holes: cage.filled_holes.clone(),
+        rim_moves: cage.rim_moves.clone(),
     }
 }
 
@@ -72,4 +78,18 @@ pub fn face_roots(edges: &BTreeMap<[u32; 2], Vec<u32>>, n_faces: usize) -> Vec<u
         }
     }
     (0..n_faces as u32).map(|f| sets.find(f)).collect()
+}
+
+/// What the automatic cage changed of the medial sheets, one line each for the user: the holes
+/// it meshed over (filled in the reconstruction) and the rim vertices it moved off the outline.
+pub fn cage_notes(cage: &Cage) -> Vec<String> {
+    let mut notes: Vec<String> = cage
+        .filled_holes
+        .iter()
+        .map(|h| format!("the cage covers a hole of {} (area {:.1}, about [{:.2}, {:.2}, {:.2}]): the reconstruction fills it", h.group, h.area, h.centre[0], h.centre[1], h.centre[2]))
+        .collect();
+    if let Some(largest) = cage.rim_moves.iter().map(|m| glam::DVec3::from_array(m.from).distance(glam::DVec3::from_array(m.to))).reduce(f64::max) {
+        notes.push(format!("untangling the slab cage moved {} rim vertices off the outline (at most {largest:.3})", cage.rim_moves.len()));
+    }
+    notes
 }

@@ -8,13 +8,39 @@ use medialcad_mesh::PolyMesh;
 /// edges may be shared by three or more faces) and the named face groups; `radii[v]` is the medial
 /// radius mapped onto vertex `v` (section 3.4.2); `vertex_group[v]` indexes `mesh.group_names`
 /// (the radius group a vertex belongs to, for editing and optimization); `rim_hints` names the
-/// groups whose rims the cage stage sets (see [`RimHint`]).
+/// groups whose rims the cage stage sets (see [`RimHint`]); `filled_holes` lists the holes of
+/// the medial sheets that the cage covers (see [`FilledHole`]), `rim_moves` the rim vertices
+/// moved off the outline.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Cage {
     pub mesh: PolyMesh,
     pub radii: Vec<f64>,
     pub vertex_group: Vec<u32>,
     pub rim_hints: BTreeMap<String, RimHint>,
+    pub filled_holes: Vec<FilledHole>,
+    /// Rim vertices of a slab cage moved off the proposal's outline to untangle its quads
+    /// ([`crate::slab`]).
+    pub rim_moves: Vec<RimMove>,
+}
+
+/// A rim vertex the slab cage's untangling moved off the outline (from, to).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RimMove {
+    pub from: [f64; 3],
+    pub to: [f64; 3],
+}
+
+/// A hole loop of a sheet that the automatic cage meshes over (its coarse polygon crossed the
+/// outline, [`crate::quads::untangle_loops`]): the reconstruction fills it (a bolt hole is
+/// closed), so it is reported.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FilledHole {
+    /// The radius group of the sheet (`sheet0`, ...).
+    pub group: String,
+    /// Centroid of the hole's coarse polygon.
+    pub centre: [f64; 3],
+    /// Area of the hole's coarse polygon in the sheet's mean plane.
+    pub area: f64,
 }
 
 /// The rim of a group whose sheet already reaches the proposal's outline (the slab mid-surface,

@@ -78,6 +78,8 @@ fn bench_medial(args: &BenchMedialArgs) -> Result<String> {
     let remesh = RemeshOptions { target_edge_length: Some(edge), ..Default::default() };
     let surface = isotropic_remesh(&repaired, &remesh)?.mesh;
     let runs = args.runs.max(1);
+    // The 1-minute load average when the timed runs start (the machine may be shared).
+    let load = load_average();
     let mut bare = Vec::new();
     let mut total = Vec::new();
     let mut stages: Vec<(String, Vec<f64>)> = Vec::new();
@@ -96,11 +98,11 @@ fn bench_medial(args: &BenchMedialArgs) -> Result<String> {
         }
     }
     let (bare, total) = (median(bare), median(total));
-    let mut csv = String::from("stage,median_s,share_of_total,ratio_to_delaunay,runs,samples,triangles,threads\n");
+    let mut csv = String::from("stage,median_s,share_of_total,ratio_to_delaunay,runs,samples,triangles,threads,load_avg\n");
     let threads = rayon::current_num_threads();
     let (samples, tris) = (surface.positions.len(), surface.triangles.len());
     let mut row = |name: &str, t: f64| {
-        csv.push_str(&format!("{name},{t:.4},{:.4},{:.3},{runs},{samples},{tris},{threads}\n", t / total, t / bare));
+        csv.push_str(&format!("{name},{t:.4},{:.4},{:.3},{runs},{samples},{tris},{threads},{load:.2}\n", t / total, t / bare));
     };
     row("tetgen_reference", bare);
     for (name, times) in &stages {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use medialcad_cage::{cage_stats, write_cage, CageSize};
+use medialcad_cage::{cage_notes, cage_stats, write_cage, CageSize};
 use medialcad_explore::pipeline::{make_cage, reconstruct, write_reconstruction, ReconstructOptions};
 use medialcad_medial::ma_format::read_ma;
 use medialcad_medial::medial_axis;
@@ -93,6 +93,9 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
     }
     let surface = read_proposal(&args.input, &RepairOptions::default(), &RemeshOptions::default(), bars)?;
     let result = reconstruct(&surface, &options, bars)?;
+    for note in cage_notes(&result.base_cage) {
+        eprintln!("note: {note}");
+    }
     for repair in &result.solid.repairs {
         eprintln!("note: {repair}");
     }
@@ -149,6 +152,9 @@ pub fn run_cage(args: &CageCmdArgs, bars: &Bars) -> Result<String> {
     let cage = make_cage(&medial, &surface, &options, bars)?;
     std::fs::create_dir_all(&args.output).with_context(|| format!("cannot create {}", args.output.display()))?;
     write_cage(&args.output, &cage)?;
+    for note in cage_notes(&cage) {
+        eprintln!("note: {note}");
+    }
     let stats = cage_stats(&cage);
     Ok(format!(
         "cage: {} -> {}: {} faces ({} quads), {} vertices, {} groups",

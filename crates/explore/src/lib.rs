@@ -6,6 +6,7 @@ pub mod containment;
 pub mod displacement;
 pub mod error;
 pub mod optimize;
+pub mod keepout;
 pub mod kept;
 pub mod nondesign;
 pub mod pictures;

@@ -13,6 +13,8 @@ use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
 use serde::Deserialize;
 
+use crate::keepout::KeepOut;
+use crate::union::Trim;
 use crate::ExploreError;
 
 /// `[non_design]` of a study file: given bodies and the automatic identification.
@@ -25,6 +27,21 @@ pub struct NonDesignSpec {
     /// Automatic identification of the design-space boundary the proposal keeps.
     #[serde(default)]
     pub auto: AutoSpec,
+    /// Whether the given bodies' through bores are keep-outs (`keep_outs = "auto"`, the default)
+    /// or not (`"none"`).
+    #[serde(default)]
+    pub keep_outs: KeepOutMode,
+}
+
+/// `[non_design] keep_outs`: find the keep-outs ([`crate::keepout`]) or leave every bore as given.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum KeepOutMode {
+    /// The through bores of the given bodies not filled by another body.
+    #[default]
+    Auto,
+    /// No keep-outs.
+    None,
 }
 
 /// One given non-design body: exactly one of `file`, `box` or `cylinder`.
@@ -213,24 +230,69 @@ pub fn cylinder_mesh(centre: DVec3, axis: DVec3, radius: f64, length: f64, segme
     TriMesh::new(positions, triangles)
 }
 
-/// The non-design regions of a study: the coverage of every design-space boundary region, and
-/// the bodies to join to a reconstruction (given ones first, then the kept regions').
+/// The non-design regions of a study: the coverage of every design-space boundary region, the
+/// bodies to join to a reconstruction (given ones first, then the kept regions'), the keep-outs
+/// of the given bodies' bores ([`crate::keepout`]) and the design space less them.
 #[derive(Debug, Clone, Default)]
 pub struct NonDesign {
     pub regions: Vec<crate::kept::RegionCoverage>,
     pub bodies: Vec<(String, TriMesh)>,
     /// How many of `bodies` were given (the rest were identified).
     pub given: usize,
+    /// The keep-outs ([`crate::keepout::keep_outs`]).
+    pub keep_outs: Vec<KeepOut>,
+    /// The through bores another given body fills (no keep-outs), as notes.
+    pub filled: Vec<String>,
+    /// The keep-outs' cylinders, named.
+    pub cutters: Vec<(String, TriMesh)>,
+    /// The design space less the keep-outs: what containment is measured against and the
+    /// regions are identified on.
+    pub space: TriMesh,
+    /// `space` made exactly planar ([`crate::boundary::flatten_planes`]): what parts are clipped to.
+    pub clip: TriMesh,
 }
 
-/// Given bodies and the automatically kept regions of the design space `space` (closed,
-/// outward) under `proposal`, with lengths defaulting to fractions of the FE element size; a kept
-/// region whose body lies inside a given body is listed with it but not joined (a bolt bore
-/// inside a given boss ring adds nothing and would only put near-coincident faces into the
-/// union).
+impl NonDesign {
+    /// What a part's solid for FE is cut to: clipped to the design space less the keep-outs when
+    /// `clip`, else the keep-outs cut off (if any).
+    pub fn trim(&self, clip: bool) -> Trim<'_> {
+        match clip {
+            true => Trim::Clip(&self.clip),
+            false if self.cutters.is_empty() => Trim::None,
+            false => Trim::KeepOut(&self.cutters),
+        }
+    }
+}
+
+/// Given bodies, the keep-outs of their through bores, and the automatically kept regions of the
+/// design space `space` (closed, outward) less the keep-outs under `proposal`, with lengths
+/// defaulting to fractions of the FE element size; a kept region whose body lies inside a given
+/// body is listed with it but not joined (a bolt bore inside a given boss ring adds nothing and
+/// would only put near-coincident faces into the union). The design space's own surfaces inside a
+/// keep-out (the GE design space holds the clevis pin) are no regions then.
 pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, element_size: f64) -> Result<NonDesign, ExploreError> {
+    let (original, space_volume) = (space, space.signed_volume());
     let mut bodies = given_bodies(spec)?;
     let given = bodies.len();
+    let (mut keep_outs, filled) = match spec.keep_outs {
+        KeepOutMode::Auto => crate::keepout::keep_outs(&bodies),
+        KeepOutMode::None => (Vec::new(), Vec::new()),
+    };
+    let cutters: Vec<(String, TriMesh)> = keep_outs.iter().map(|k| (k.name.clone(), k.mesh())).collect();
+    let space = match cutters.is_empty() {
+        true => space.clone(),
+        false => {
+            let parts: Vec<(&str, &TriMesh)> = std::iter::once(("design space", space)).chain(cutters.iter().map(|(n, m)| (n.as_str(), m))).collect();
+            crate::union::difference(&parts)?
+        }
+    };
+    let removed = space_volume - space.signed_volume();
+    for (k, (name, cutter)) in keep_outs.iter_mut().zip(&cutters) {
+        k.space_volume = match cutters.len() {
+            1 => removed,
+            _ => space_volume - crate::union::difference(&[("design space", original), (name.as_str(), cutter)])?.signed_volume(),
+        };
+    }
     let mut regions = Vec::new();
     if spec.auto.enabled {
         let distance = spec.auto.distance.unwrap_or(0.5 * element_size);
@@ -247,7 +309,7 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
             crate::boundary::Surface::Planar { normal, .. } => spec.auto.normals.iter().any(|n| DVec3::from_array(*n).normalize_or_zero().dot(normal) >= cos),
             crate::boundary::Surface::Cylindrical { .. } => false,
         };
-        let candidates: Vec<_> = crate::boundary::boundary_regions(space).into_iter().filter(allowed).collect();
+        let candidates: Vec<_> = crate::boundary::boundary_regions(&space).into_iter().filter(allowed).collect();
         let (mut coverage, kept) = crate::kept::kept_regions(&candidates, proposal, &options);
         let trees: Vec<TriangleBvh> = bodies.iter().map(|(_, m)| TriangleBvh::new(m)).collect();
         for (name, body) in kept {
@@ -260,7 +322,8 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
         }
         regions = coverage;
     }
-    Ok(NonDesign { regions, bodies, given })
+    let clip = crate::boundary::flatten_planes(&space);
+    Ok(NonDesign { regions, bodies, given, keep_outs, filled, cutters, space, clip })
 }
 
 /// The Markdown list of the kept regions and given bodies (for `table.md`).
@@ -287,6 +350,9 @@ pub fn non_design_markdown(nd: &NonDesign) -> String {
             },
             r.body_volume
         ));
+    }
+    for note in &nd.filled {
+        md.push_str(&format!("\nBore {note}.\n"));
     }
     md
 }

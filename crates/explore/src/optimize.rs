@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::containment::{containment, SpaceShape};
 use crate::pipeline::{write_reconstruction, PreparedSurface, ReconstructOptions, Reconstruction};
 use crate::run::{number, part_fe, rows, write_text, TableRow, CONTAINMENT_SAMPLES};
-use crate::union::{part_solid, UnionReport};
+use crate::union::{part_solid, Trim, UnionReport};
 use crate::study::LoadedStudy;
 use crate::ExploreError;
 use design::{CoarseFe, Designer, Measured, ParameterKind, Target};
@@ -172,8 +172,8 @@ pub struct StudyContext<'a> {
     /// frozen so that the objective stays smooth (a plate joined in one evaluation and not in the
     /// next would step the mesh and k by its faces' refinement, not by the design).
     pub left_out: &'a [String],
-    /// The design-space surface every part is clipped to before FE, when the study asks.
-    pub clip: Option<&'a TriMesh>,
+    /// What every design's solid for FE is cut to (the reconstruction's).
+    pub trim: Trim<'a>,
     pub reconstruction: &'a Reconstruction,
     pub options: &'a ReconstructOptions,
     pub element_size: f64,
@@ -200,7 +200,7 @@ impl StudyContext<'_> {
             space: self.space,
             bodies: self.bodies,
             left_out: self.left_out,
-            clip: self.clip,
+            trim: self.trim,
             containment_samples: CONTAINMENT_SAMPLES,
             scratch,
             counter: AtomicUsize::new(0),
@@ -233,7 +233,8 @@ impl StudyContext<'_> {
             limit: built.limit,
         };
         write_reconstruction(&out, self.surface, &result, self.options, Vec::new())?;
-        let part = part_solid(model, &result.limit, self.bodies, self.clip, Some(self.left_out))?;
+        let mut part = part_solid(model, &result.limit, self.bodies, self.trim, Some(self.left_out))?;
+        part.measure_clipped_volume(self.trim);
         if !self.bodies.is_empty() || part.report.part.resolved {
             write_stl(out.join("union.stl"), &part.solid, StlFormat::Binary)?;
         }

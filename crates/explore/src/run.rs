@@ -59,6 +59,8 @@ pub struct StudyReport {
     pub rows: Vec<TableRow>,
     /// Every design-space boundary region with its covered fraction and whether it was kept.
     pub non_design: Vec<RegionCoverage>,
+    /// The keep-outs cut from every part ([`crate::keepout`]).
+    pub keep_outs: Vec<crate::keepout::KeepOut>,
     /// How the proposal and the reconstruction were made one solid each for FE.
     pub solids: Vec<(String, crate::union::UnionReport)>,
     pub time_s: f64,
@@ -157,9 +159,12 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let nd = non_design(&study.study.non_design, &space_surface, &surface.repaired, element_size)?;
     progress.end();
     progress.begin("solids for FE", None);
-    let clip = study.study.fe.clip_reconstruction.then_some(&space_surface);
-    let proposal_solid = part_solid("proposal", &surface.repaired, &nd.bodies[..nd.given], None, None)?;
-    let reconstruction_solid = part_solid("reconstruction", &result.limit, &nd.bodies, clip, None)?;
+    // The keep-outs lie outside the design space (for containment too).
+    let space = if nd.keep_outs.is_empty() { space } else { SpaceShape::Surface(TriangleBvh::new(&nd.space)) };
+    let trim = nd.trim(study.study.fe.clip_reconstruction);
+    let proposal_solid = part_solid("proposal", &surface.repaired, &nd.bodies[..nd.given], nd.trim(false), None)?;
+    let mut reconstruction_solid = part_solid("reconstruction", &result.limit, &nd.bodies, trim, None)?;
+    reconstruction_solid.measure_clipped_volume(trim);
     let left_out: Vec<String> = reconstruction_solid.report.unjoined_bodies.iter().map(|(b, _)| b.clone()).collect();
     let (proposal_part, reconstruction_part) = (&proposal_solid.solid, &reconstruction_solid.solid);
     if !nd.bodies.is_empty() || reconstruction_solid.report.part.resolved {
@@ -180,7 +185,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let proposal = rows("proposal", &fe("proposal", proposal_part)?, space_volume, &proposal_containment, None);
     let reconstruction = rows("reconstruction", &fe("reconstruction", reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
-    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, left_out: &left_out, clip, reconstruction: &result, options: &options, element_size, rows: &all };
+    let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, left_out: &left_out, trim, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
     all.extend(extras.iter().flat_map(|e| e.rows.clone()));
 
@@ -188,7 +193,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     write_table_csv(&dir.join("table.csv"), &all)?;
     let mut solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
     solids.extend(extras.iter().flat_map(|e| e.solids.clone()));
-    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd);
+    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd.keep_outs, &nd.regions);
     markdown.push_str("\nSolids for FE (manifold-rust Booleans):\n\n");
     solids.iter().for_each(|(name, r)| markdown.push_str(&r.markdown(name)));
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
@@ -201,7 +206,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, solids, time_s: start.elapsed().as_secs_f64() };
+    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, solids, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
 }

@@ -93,10 +93,11 @@ fn one() -> f64 {
 pub struct FeSpec {
     /// Path of the FE model (`fe_models/*.toml`).
     pub model: PathBuf,
-    /// Intersect each reconstruction with the design space before FE (default false; the
-    /// non-design bodies are joined afterwards, and containment is measured before), e.g. so
-    /// that a reconstruction that fills a pin or bolt bore leaves the bore to the FE loads and
-    /// fixtures. The proposal is taken as it is.
+    /// Intersect each reconstruction, joined with the non-design bodies, with the design space
+    /// less the keep-outs before FE (default false: only the keep-outs are cut off; containment is
+    /// measured before), e.g. so that a reconstruction that fills a pin or bolt bore of the
+    /// design space leaves the bore to the FE loads and fixtures. The proposal has only the
+    /// keep-outs ([`crate::keepout`]) cut off.
     #[serde(default)]
     pub clip_reconstruction: bool,
 }

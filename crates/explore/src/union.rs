@@ -49,8 +49,12 @@ pub struct PartReport {
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct UnionReport {
     pub part: PartReport,
-    /// Volume of the part joined with the bodies (as given, not moved out) outside the design
-    /// space, cut off before FE (0 without clipping).
+    /// What was cut off before FE: "clipped to the design space", "keep-outs cut off" or
+    /// "not cut" ([`Trim`]).
+    pub cut: &'static str,
+    /// Volume of the part joined with the bodies cut off before FE: outside the design space
+    /// (less the keep-outs; measured on the bodies as given by
+    /// [`FeSolid::measure_clipped_volume`]), or in the keep-outs.
     pub clipped_volume: f64,
     /// Pieces of the (clipped) part joined with the bodies.
     pub pieces: usize,
@@ -89,8 +93,11 @@ impl UnionReport {
             format!("clean ({} pieces)", p.pieces)
         };
         let mut md = format!(
-            "- {name}: {resolution}; clipped to the design space {:.1}; joined with the bodies: {} pieces; repaired for FE: {}, {}; solid for FE V {:.1}, {} crossing triangle pairs\n",
-            self.clipped_volume,
+            "- {name}: {resolution}; {}; joined with the bodies: {} pieces; repaired for FE: {}, {}; solid for FE V {:.1}, {} crossing triangle pairs\n",
+            match self.cut {
+                "not cut" => self.cut.to_string(),
+                cut => format!("{cut} {:.1}", self.clipped_volume),
+            },
             self.pieces,
             volume_list("detached piece dropped", "detached pieces dropped", &self.dropped),
             volume_list("enclosed cavity filled", "enclosed cavities filled", &self.filled_cavities),
@@ -121,44 +128,48 @@ fn volume_list(one: &str, many: &str, volumes: &[f64]) -> String {
 pub struct FeSolid {
     /// The resolved part joined with the bodies: what containment is measured on.
     pub union: TriMesh,
-    /// The solid for FE: the union, with the part clipped to the design space first if asked,
-    /// reduced to one closed body ([`one_body`]), since the FE model holds one.
+    /// The solid for FE: the union trimmed as [`Trim`] says (the part and the bodies clipped to
+    /// the design space less the keep-outs, or the keep-outs cut off) and reduced to one closed
+    /// body ([`one_body`]), since the FE model holds one.
     pub solid: TriMesh,
     pub report: UnionReport,
 }
 
+/// What a part's solid for FE is cut to ([`fe_solid`]).
+#[derive(Debug, Clone, Copy, Default)]
+pub enum Trim<'a> {
+    /// Nothing is cut.
+    #[default]
+    None,
+    /// The keep-out volumes ([`crate::keepout`]) are cut off.
+    KeepOut(&'a [(String, TriMesh)]),
+    /// The part and the bodies are clipped to this design space, made exactly planar
+    /// ([`crate::boundary::flatten_planes`]) and less the keep-outs.
+    Clip(&'a TriMesh),
+}
+
 /// The solids a part is judged by: the part resolved ([`resolve_part`]) and joined with the
-/// bodies ([`union_all`]); for FE, the part and the bodies are clipped to `clip` (the design
-/// space) when given ([`clipped_union`]), and the result is reduced to one body ([`one_body`]).
-/// Every step is reported.
-pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>) -> Result<FeSolid, ExploreError> {
+/// bodies ([`union_all`]); for FE, the part and the bodies are clipped to the design space
+/// ([`clipped_union`]) or the keep-outs are cut off, as `trim` says, and the result is reduced to
+/// one body ([`one_body`]). Every step is reported; the clipped volume is the one of the bodies
+/// moved out until [`FeSolid::measure_clipped_volume`].
+pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], trim: Trim) -> Result<FeSolid, ExploreError> {
     let (resolved, part_report) = resolve_part(name, part)?;
-    let join = |mesh: &TriMesh| -> Result<TriMesh, ExploreError> {
-        if bodies.is_empty() {
-            return Ok(mesh.clone());
-        }
-        let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, mesh)).chain(bodies.iter().map(|(n, m)| (n.as_str(), m))).collect();
-        union_all(&parts)
+    let union = match bodies.is_empty() {
+        true => resolved.clone(),
+        false => union_all(&std::iter::once((name, &resolved)).chain(bodies.iter().map(|(n, m)| (n.as_str(), m))).collect::<Vec<_>>())?,
     };
-    let union = join(&resolved)?;
+    let joined = match trim {
+        Trim::Clip(space) => clipped_union(name, &resolved, bodies, space)?,
+        Trim::KeepOut(cutters) => {
+            let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, &union)).chain(cutters.iter().map(|(n, m)| (n.as_str(), m))).collect();
+            let diagonal = union.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+            tidied(name, &difference(&parts)?, SHORT_EDGE * diagonal)?
+        }
+        Trim::None => union.clone(),
+    };
+    let clipped_volume = union.signed_volume() - joined.signed_volume();
     let mut notes = Vec::new();
-    let (joined, clipped_volume) = match clip {
-        Some(space) => {
-            let space = crate::boundary::flatten_planes(space);
-            let inside = clipped_union(name, &resolved, bodies, &space)?;
-            // `inside` has the bodies moved out (by about 0.06 mm on the GE bracket, which adds
-            // their area inside the space times that): the clip is measured on the bodies as given.
-            let exact = match bodies.is_empty() {
-                true => inside.signed_volume(),
-                false => boolean_solid(&[(name, &union), ("design space", &space)], OpType::Intersect).map(|(_, s)| s.volume()).unwrap_or_else(|e| {
-                    notes.push(format!("clipped volume measured on the bodies moved out (the intersection of the bodies as given failed: {e})"));
-                    inside.signed_volume()
-                }),
-            };
-            (inside, union.signed_volume() - exact)
-        }
-        None => (union.clone(), 0.0),
-    };
     let joined = split_pinched_vertices(&joined);
     let all = pieces(&joined);
     let body = one_body(&joined, &all);
@@ -169,6 +180,11 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
     }
     let report = UnionReport {
         part: part_report,
+        cut: match trim {
+            Trim::KeepOut(_) => "keep-outs cut off",
+            Trim::Clip(_) => "clipped to the design space",
+            Trim::None => "not cut",
+        },
         clipped_volume,
         pieces: all.iter().filter(|p| p.volume > 0.0).count(),
         dropped: body.dropped,
@@ -179,6 +195,22 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: 
         self_intersections: self_intersections(&body.solid),
     };
     Ok(FeSolid { union, solid: body.solid, report })
+}
+
+impl FeSolid {
+    /// The clipped volume measured on the bodies as given, for the report:
+    /// V(union) - V(space ∩ union), one more intersection (Manifold's volume, no mesh output), so
+    /// it is made for the reported solids and not in every evaluation. The clip itself moves the
+    /// bodies out (by about 0.06 mm on the GE bracket), which adds their area inside the space
+    /// times that. When this intersection fails, the figure of the moved bodies stays, with a
+    /// note. Nothing is done unless `trim` clips.
+    pub fn measure_clipped_volume(&mut self, trim: Trim) {
+        let Trim::Clip(space) = trim else { return };
+        match boolean_solid(&[("the part joined with the bodies", &self.union), ("design space", space)], OpType::Intersect) {
+            Ok((_, inside)) => self.report.clipped_volume = self.union.signed_volume() - inside.volume(),
+            Err(e) => self.report.notes.push(format!("clipped volume measured on the bodies moved out (the intersection of the bodies as given failed: {e})")),
+        }
+    }
 }
 
 /// A non-design body is joined to a part for FE only when more than this fraction of its
@@ -196,7 +228,7 @@ const FILLED_SAMPLES: usize = 20_000;
 /// listed in the report with their sampled outside fraction. Which bodies are left out is decided
 /// here ([`FILLED_BODY`]) unless `left_out` names them (a decision frozen on another part; a body
 /// this part no longer fills gets a note).
-pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip: Option<&TriMesh>, left_out: Option<&[String]>) -> Result<FeSolid, ExploreError> {
+pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], trim: Trim, left_out: Option<&[String]>) -> Result<FeSolid, ExploreError> {
     let measured = |body_name: &String| left_out.is_none_or(|names| names.contains(body_name));
     let inside = bodies.iter().any(|(b, _)| measured(b)).then(|| SpaceShape::Surface(TriangleBvh::new(part)));
     let outside = |body: &TriMesh| inside.as_ref().map_or(1.0, |shape| sampled_outside(body, shape, FILLED_SAMPLES).1);
@@ -208,7 +240,7 @@ pub fn part_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], clip
             None => joined.push((body_name.clone(), body.clone())),
         }
     }
-    let mut solid = fe_solid(name, part, &joined, clip)?;
+    let mut solid = fe_solid(name, part, &joined, trim)?;
     for (body_name, f) in unjoined.iter().filter(|(_, f)| *f > FILLED_BODY) {
         solid.report.notes.push(format!("{body_name} is left out as decided on the reconstruction, but {:.2} % of it lies outside this part (above {:.0} %)", 100.0 * f, 100.0 * FILLED_BODY));
     }
@@ -221,7 +253,7 @@ const OUTSET: f64 = 2e-4;
 /// Edges shorter than this fraction of the diagonal are collapsed around the clip.
 const SHORT_EDGE: f64 = 2e-4;
 
-/// The part joined with the bodies and clipped to `space` (made exactly planar first,
+/// The part joined with the bodies and clipped to `space` (made exactly planar,
 /// [`crate::boundary::flatten_planes`]) in one intersection, so that every face
 /// of the result on the design-space boundary is a design-space facet: each body (its short edges
 /// collapsed first) is moved out by [`offset_surface`] to between [`OUTSET`] and twice it of the
@@ -239,8 +271,13 @@ fn clipped_union(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], space
         .collect();
     let parts: Vec<(&str, &TriMesh)> = std::iter::once((name, part)).chain(bodies.iter().zip(&moved).map(|((n, _), m)| (n.as_str(), m))).collect();
     let joined = if bodies.is_empty() { part.clone() } else { union_all(&parts)? };
-    let inside = boolean(&[(name, &joined), ("design space", space)], OpType::Intersect)?;
-    checked(name, &untangle(collapse_short_edges(&inside, SHORT_EDGE * diagonal)))
+    tidied(name, &boolean(&[(name, &joined), ("design space", space)], OpType::Intersect)?, SHORT_EDGE * diagonal)
+}
+
+/// A Boolean's result with its edges shorter than `short` collapsed ([`collapse_short_edges`])
+/// and its crossings untangled ([`untangle`]), checked.
+fn tidied(name: &str, mesh: &TriMesh, short: f64) -> Result<TriMesh, ExploreError> {
+    checked(name, &untangle(collapse_short_edges(mesh, short)))
 }
 
 /// A closed part as one clean closed 2-manifold solid: unchanged (welded) when it is already
@@ -282,6 +319,11 @@ pub fn resolve_part(name: &str, part: &TriMesh) -> Result<(TriMesh, PartReport),
 /// 2-manifold triangle mesh ([`boolean`]).
 pub fn union_all(parts: &[(&str, &TriMesh)]) -> Result<TriMesh, ExploreError> {
     boolean(parts, OpType::Add)
+}
+
+/// The first closed surface less the others ([`boolean`]; named for the error message).
+pub fn difference(parts: &[(&str, &TriMesh)]) -> Result<TriMesh, ExploreError> {
+    boolean(parts, OpType::Subtract)
 }
 
 /// A Boolean of closed surfaces (named for the error message), folded left to right, welded and

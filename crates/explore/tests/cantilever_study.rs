@@ -11,7 +11,7 @@ use medialcad_explore::containment::{containment, SpaceShape};
 use medialcad_explore::optimize::design::{ParameterKind, Target};
 use medialcad_explore::pipeline::{edited_solid, prepare_surface, reconstruct};
 use medialcad_explore::run::reconstruct_options;
-use medialcad_explore::union::part_solid;
+use medialcad_explore::union::{part_solid, Trim};
 use medialcad_explore::{load_study, run_study};
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::io::read_tri_mesh;
@@ -75,7 +75,7 @@ fn a_body_inside_the_part_is_not_joined_and_one_outside_is() {
         ("inside".to_string(), cuboid([0.0, 0.5, 0.5], [1.0, 3.5, 3.5])),
         ("half out".to_string(), cuboid([-1.0, 0.5, 0.5], [1.0, 3.5, 3.5])),
     ];
-    let solid = part_solid("part", &part, &bodies, None, None).expect("solid");
+    let solid = part_solid("part", &part, &bodies, Trim::None, None).expect("solid");
     let unjoined: Vec<&str> = solid.report.unjoined_bodies.iter().map(|(b, _)| b.as_str()).collect();
     assert_eq!(unjoined, ["inside"]);
     // The part (160) and the half of the second body outside it (1 x 3 x 3).

@@ -6,14 +6,17 @@ mod common;
 
 use common::{repo, BOX_STUDY};
 use glam::DVec3;
-use medialcad_explore::boundary::{boundary_regions, Surface};
+use medialcad_explore::boundary::{boundary_regions, radial, Surface};
 use medialcad_explore::kept::{kept_regions, KeptOptions};
-use medialcad_explore::nondesign::cylinder_mesh;
+use medialcad_explore::containment::{containment, SpaceShape};
+use medialcad_explore::keepout::{keep_outs, SEGMENTS};
+use medialcad_explore::nondesign::{cylinder_mesh, non_design, BodySpec, KeepOutMode, NonDesignSpec};
 use medialcad_explore::pipeline::checked_surface;
-use medialcad_explore::union::union_all;
+use medialcad_explore::union::{difference, part_solid, union_all};
 use medialcad_fem::model::FeModel;
 use medialcad_fem::run::run_fe;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
+use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::progress::NoProgress;
@@ -225,6 +228,7 @@ fn bad_non_design_tables_are_rejected_on_load() {
     let base = BOX_STUDY;
     let cases = [
         ("[non_design.auto]\nmin_fractoin = 0.1\n", "min_fractoin"),
+        ("[non_design]\nkeep_outs = \"sometimes\"\n", "unknown variant `sometimes`, expected `auto` or `none`"),
         ("[non_design.auto]\nmin_fraction = 1.5\n", "min_fraction"),
         ("[non_design.auto]\nnormals = [[0.0, 0.0, 0.0]]\n", "normal [0.0, 0.0, 0.0]"),
         ("[[non_design.body]]\nname = \"pad\"\nbox = { min = [0.0, 0.0, 0.0], max = [1.0, 1.0, 1.0] }\ncylinder = { centre = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 1.0, length = 1.0 }\n", "'pad': give exactly one"),
@@ -246,6 +250,7 @@ fn auto_normals_keep_only_the_chosen_faces() {
     let spec = |normals: Vec<[f64; 3]>| medialcad_explore::nondesign::NonDesignSpec {
         bodies: Vec::new(),
         auto: medialcad_explore::nondesign::AutoSpec { normals, ..Default::default() },
+        ..Default::default()
     };
     let all = medialcad_explore::nondesign::non_design(&spec(Vec::new()), &space, &bar, 1.0).expect("all faces");
     assert_eq!(all.bodies.len(), 2, "both end faces");
@@ -253,4 +258,184 @@ fn auto_normals_keep_only_the_chosen_faces() {
     assert_eq!(wall.bodies.len(), 1);
     let (lo, hi) = wall.bodies[0].1.bbox().expect("bbox");
     assert!(lo.x.abs() < 1e-12 && hi.x <= 1.0 + 1e-12, "the body on x = 0: {lo} {hi}");
+}
+
+/// Area of the regular `n`-gon inscribed in the circle of radius `r` (a prism's cross-section).
+fn polygon_area(n: usize, r: f64) -> f64 {
+    0.5 * n as f64 * r * r * (std::f64::consts::TAU / n as f64).sin()
+}
+
+/// A ring (annulus prism of `n` facets, outer radius `outer`, bore radius `bore`) about the line
+/// through `centre` along `axis`, `length` long.
+fn ring(centre: DVec3, axis: DVec3, outer: f64, bore: f64, length: f64, n: usize) -> TriMesh {
+    let (a, b) = (cylinder_mesh(centre, axis, outer, length, n), cylinder_mesh(centre, axis, bore, length + 2.0, n));
+    difference(&[("outer", &a), ("bore", &b)]).expect("ring")
+}
+
+/// The GE case in small: a design space without the pin bore (a 40 x 40 x 10 box), a given ring
+/// (outer radius 7, bore 4, through the box along z) and a part filling the bore (a plate 30 x 30
+/// x 6 across it). The ring's bore is one keep-out, its bore radius plus a clearance wide and one
+/// radius beyond each end; the design space loses it exactly; the solid for FE, clipped or with
+/// the keep-out cut off, has an empty bore whose wall is there over the ring's whole height, and
+/// the volume (plate ∪ ring) less the keep-out, 5400 + 4 A(7) - 10 A(keep-out); containment
+/// counts the fill as outside.
+#[test]
+fn a_bore_through_a_given_ring_stays_empty() {
+    let dir = repo().join("target/nondesign-tests");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let (centre, n) = (DVec3::new(20.0, 20.0, 5.0), 48);
+    let path = dir.join("keep_out_ring.stl");
+    medialcad_mesh::io::write_stl(&path, &ring(centre, DVec3::Z, 7.0, 4.0, 10.0, n), medialcad_mesh::io::StlFormat::Binary).expect("ring.stl");
+    let body = BodySpec { name: "ring".into(), file: Some(path), cuboid: None, cylinder: None };
+    let spec = NonDesignSpec { bodies: vec![body], ..Default::default() };
+    let space = box_mesh(DVec3::ZERO, DVec3::new(40.0, 40.0, 10.0));
+    let plate = box_mesh(DVec3::new(5.0, 5.0, 2.0), DVec3::new(35.0, 35.0, 8.0));
+    let nd = non_design(&spec, &space, &plate, 1.0).expect("non-design");
+    assert_eq!(nd.keep_outs.len(), 1, "{:?}", nd.keep_outs);
+    let k = &nd.keep_outs[0];
+    let cut = 4.0 * (1.0 + 1e-3) / (std::f64::consts::PI / SEGMENTS as f64).cos();
+    // The ring went through a float32 STL: positions to 1e-6.
+    assert!(k.axis.cross(DVec3::Z).length() < 1e-6 && radial(k.start, centre, DVec3::Z).length() < 1e-6, "{k:?}");
+    assert!((k.bore_radius - 4.0).abs() < 1e-6 && (k.radius - cut).abs() < 1e-6 && (k.length - 18.0).abs() < 1e-6, "{k:?}");
+    assert!(k.bores.len() == 1 && k.bores[0].starts_with("ring cylinder_"), "{k:?}");
+    let a_cut = polygon_area(SEGMENTS, cut);
+    assert!((nd.space.signed_volume() - (16000.0 - 10.0 * a_cut)).abs() < 1e-3, "space {}", nd.space.signed_volume());
+    assert!((k.space_volume - 10.0 * a_cut).abs() < 1e-3, "removed {}", k.space_volume);
+    let expected = 5400.0 + 4.0 * polygon_area(n, 7.0) - 10.0 * a_cut;
+    let wall = 2.0 * SEGMENTS as f64 * cut * (std::f64::consts::PI / SEGMENTS as f64).sin() * 10.0;
+    for (clip, tolerance) in [(false, 1e-3), (true, 3.0)] {
+        let fe = part_solid("plate", &plate, &nd.bodies, nd.trim(clip), None).expect("solid");
+        let v = fe.solid.signed_volume();
+        // Clipped, the ring is moved out by at most 2 x 2e-4 of the diagonal (57.4) first: its
+        // outer wall outside the plate (176 mm2) adds at most 2.1.
+        assert!((v - expected).abs() < tolerance, "clip {clip}: V {v}, expected {expected}");
+        let tree = TriangleBvh::new(&fe.solid);
+        for z in [0.5, 3.0, 5.0, 7.0, 9.5] {
+            for d in [DVec3::ZERO, DVec3::X, DVec3::Y, -DVec3::X] {
+                let p = centre + DVec3::new(0.0, 0.0, z - 5.0) + 3.9 * d;
+                assert!(!tree.contains(p), "clip {clip}: filled at {p}");
+            }
+        }
+        let band = (0..fe.solid.triangles.len())
+            .filter(|&f| fe.solid.corners(f).iter().all(|&p| (radial(p, centre, DVec3::Z).length() - 4.0).abs() < 0.1))
+            .map(|f| 0.5 * fe.solid.face_normal_scaled(f).length())
+            .sum::<f64>();
+        assert!((band - wall).abs() < 1e-3 * wall, "clip {clip}: bore wall {band} of {wall}");
+    }
+    let fill = 6.0 * a_cut + 4.0 * (a_cut - polygon_area(n, 4.0));
+    let union = part_solid("plate", &plate, &nd.bodies, nd.trim(false), None).expect("solid").union;
+    let outside = containment(&union, &SpaceShape::Surface(TriangleBvh::new(&nd.space)), 400_000).outside_volume;
+    assert!((outside - fill).abs() < 0.03 * fill, "outside {outside}, fill {fill}");
+}
+
+/// Two lugs on one axis (bores of radius 4, x 0 to 3 and 7 to 10) give one keep-out through both
+/// and the gap, one radius beyond the outer faces (x -4 to 14); a cup's blind hole and a block's
+/// quarter-round notch give none.
+#[test]
+fn bores_on_one_line_are_one_keep_out_and_a_blind_hole_none() {
+    let lug_a = ring(DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48);
+    let lug_b = ring(DVec3::new(8.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48);
+    let cup_centre = DVec3::new(50.0, 0.0, 5.0);
+    let cup = difference(&[("cup", &cylinder_mesh(cup_centre, DVec3::Z, 7.0, 10.0, 48)), ("hole", &cylinder_mesh(cup_centre + DVec3::new(0.0, 0.0, 4.0), DVec3::Z, 4.0, 10.0, 48))]).expect("cup");
+    // A block with a quarter-round notch along its edge: a concave cylinder open at both ends
+    // that does not go round.
+    let corner = DVec3::new(-30.0, -30.0, 0.0);
+    let notch = difference(&[("block", &box_mesh(corner, corner + DVec3::splat(10.0))), ("round", &cylinder_mesh(corner + DVec3::new(10.0, 10.0, 5.0), DVec3::Z, 3.0, 12.0, 48))]).expect("notch");
+    assert!(boundary_regions(&notch).iter().any(|r| matches!(r.surface, Surface::Cylindrical { outward, .. } if outward < 0.0)), "the notch is a hole-type cylinder");
+    let bodies = vec![("lug_a".to_string(), lug_a), ("cup".to_string(), cup), ("notch".to_string(), notch), ("lug_b".to_string(), lug_b)];
+    let (k, filled) = keep_outs(&bodies);
+    assert!(filled.is_empty(), "{filled:?}");
+    assert_eq!(k.len(), 1, "{k:?}");
+    let ends = [k[0].start.x, (k[0].start + k[0].length * k[0].axis).x];
+    assert!((ends[0].min(ends[1]) + 4.0).abs() < 1e-9 && (ends[0].max(ends[1]) - 14.0).abs() < 1e-9, "{:?}", k[0]);
+    assert!(k[0].bores.len() == 2 && k[0].bores[0].starts_with("lug_a ") && k[0].bores[1].starts_with("lug_b "), "{:?}", k[0]);
+}
+
+/// The GE bracket (tests/data/ge_bracket: the design domain holds the clevis pin, the rings are
+/// the 4 bolt bosses and 2 lugs; the SIMP proposal of studies/data) at the study's element size
+/// 3: the keep-outs are the pin through both lugs (radius 9.557 about the axis through
+/// (66.468, 44.725, -80.80) along (0.9923, 0, -0.1238), lugs 7.6 thick at -/+14.33) and the four
+/// bolts (radius 5.156, the one at (142.75, -66.95) 5.334, along y, bosses y = 0 to 7.85), the
+/// challenge interfaces of fe_models/ge_bracket.toml; each bolt's boss top (y = 7.8486) and each
+/// lug's two faces are kept design-space regions at them.
+#[test]
+fn ge_bracket_keep_outs_are_the_pin_and_the_bolts_with_their_bosses_and_lugs() {
+    let domain = read_tri_mesh(repo().join("tests/data/ge_bracket/jetEngineDesignDomainFine.stl")).expect("domain");
+    let (space, _) = checked_surface(&domain, &RepairOptions::default()).expect("closed domain");
+    let (proposal, _) = checked_surface(&read_tri_mesh(repo().join("studies/data/ge_bracket_proposal.stl")).expect("proposal"), &RepairOptions::default()).expect("closed");
+    let rings = BodySpec { name: "rings".into(), file: Some(repo().join("tests/data/ge_bracket/jetEngineSolidDomainFine.stl")), cuboid: None, cylinder: None };
+    let nd = non_design(&NonDesignSpec { bodies: vec![rings], ..Default::default() }, &space, &proposal, 3.0).expect("non-design");
+    eprintln!("{}", medialcad_explore::keepout::keep_out_markdown(&nd.keep_outs, &nd.regions));
+    assert_eq!(nd.keep_outs.len(), 5, "{:?}", nd.keep_outs);
+    let (p, a) = (DVec3::new(66.468, 44.725, -80.80), DVec3::new(0.9923, 0.0, -0.1238).normalize());
+    let pin = nd.keep_outs.iter().find(|k| k.axis.cross(a).length() < 1e-3).expect("the pin");
+    let along = |s: f64| (pin.start + s * pin.axis - p).dot(a);
+    let (from, to) = (along(0.0).min(along(pin.length)), along(0.0).max(along(pin.length)));
+    assert!(radial(pin.start, p, a).length() < 0.01 && (pin.bore_radius - 9.557).abs() < 0.01 && pin.bores.len() == 2, "{pin:?}");
+    assert!(from < -(14.33 + 3.8) && to > 14.33 + 3.8, "the pin spans both lugs: {from} .. {to}");
+    let lug_faces = medialcad_explore::keepout::regions_at(pin, &nd.regions);
+    assert_eq!(lug_faces.iter().filter(|c| matches!(c.surface, Surface::Planar { .. })).count(), 4, "{lug_faces:?}");
+    for (x, z, r) in [(-0.005, -15.283, 5.156), (149.198, -15.283, 5.156), (142.754, -66.954, 5.334), (-4.721, -53.091, 5.156)] {
+        let bolt = nd.keep_outs.iter().find(|k| radial(DVec3::new(x, 0.0, z), k.start, k.axis).length() < 0.01).unwrap_or_else(|| panic!("bolt at ({x}, {z})"));
+        assert!(bolt.axis.cross(DVec3::Y).length() < 1e-6 && (bolt.bore_radius - r).abs() < 0.01 && bolt.bores.len() == 1, "{bolt:?}");
+        let at = medialcad_explore::keepout::regions_at(bolt, &nd.regions);
+        let top = at.iter().any(|c| matches!(c.surface, Surface::Planar { point, .. } if (point.y - 7.8486).abs() < 1e-3));
+        let bore = at.iter().any(|c| matches!(c.surface, Surface::Cylindrical { .. }));
+        assert!(top && bore, "bolt at ({x}, {z}): {at:?}");
+    }
+}
+
+/// `keep_outs = "none"` leaves the ring's bore as given: no keep-out, the design space whole.
+#[test]
+fn keep_outs_none_cuts_nothing() {
+    let space = box_mesh(DVec3::ZERO, DVec3::new(40.0, 40.0, 10.0));
+    let plate = box_mesh(DVec3::new(5.0, 5.0, 2.0), DVec3::new(35.0, 35.0, 8.0));
+    let dir = repo().join("target/nondesign-tests");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join("keep_out_none_ring.stl");
+    medialcad_mesh::io::write_stl(&path, &ring(DVec3::new(20.0, 20.0, 5.0), DVec3::Z, 7.0, 4.0, 10.0, 48), medialcad_mesh::io::StlFormat::Binary).expect("ring.stl");
+    let body = BodySpec { name: "ring".into(), file: Some(path), cuboid: None, cylinder: None };
+    for (mode, n) in [(KeepOutMode::None, 0), (KeepOutMode::Auto, 1)] {
+        let spec = NonDesignSpec { bodies: vec![body.clone()], keep_outs: mode, ..Default::default() };
+        let nd = non_design(&spec, &space, &plate, 1.0).expect("non-design");
+        assert_eq!(nd.keep_outs.len(), n, "{mode:?}");
+        assert_eq!(nd.cutters.len(), n);
+    }
+}
+
+/// A pin (radius 3.95, 14 long) through a ring's bore (radius 4, 10 long) fills it: no keep-out,
+/// a note naming the bore and the pin.
+#[test]
+fn a_bore_filled_by_a_given_pin_is_no_keep_out() {
+    let centre = DVec3::new(20.0, 20.0, 5.0);
+    let bodies = vec![("ring".to_string(), ring(centre, DVec3::Z, 7.0, 4.0, 10.0, 48)), ("pin".to_string(), cylinder_mesh(centre, DVec3::Z, 3.95, 14.0, 48))];
+    let (k, filled) = keep_outs(&bodies);
+    assert!(k.is_empty(), "{k:?}");
+    assert!(filled.len() == 1 && filled[0].starts_with("ring cylinder_") && filled[0].contains("given body pin"), "{filled:?}");
+}
+
+/// Two lugs as in [`bores_on_one_line_are_one_keep_out_and_a_blind_hole_none`], the second tilted
+/// by 0.5 degrees about its centre (mid-points within 7 sin 0.5 = 0.061 of the other axis, under
+/// 2 % of the radius), both translated by 1000 along a direction off the axis: still one keep-out
+/// from x -4 to 14 (within the tilt).
+#[test]
+fn coaxial_lugs_far_from_the_origin_are_one_keep_out() {
+    let t = 1000.0 * DVec3::new(0.3, 0.8, 0.52).normalize();
+    let tilted = DVec3::new(0.5f64.to_radians().cos(), 0.5f64.to_radians().sin(), 0.0);
+    let bodies = vec![("lug_a".to_string(), ring(t + DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48)), ("lug_b".to_string(), ring(t + DVec3::new(8.5, 0.0, 0.0), tilted, 7.0, 4.0, 3.0, 48))];
+    let (k, _) = keep_outs(&bodies);
+    assert_eq!(k.len(), 1, "{k:?}");
+    let ends = [(k[0].start - t).x, (k[0].start + k[0].length * k[0].axis - t).x];
+    assert!((ends[0].min(ends[1]) + 4.0).abs() < 0.1 && (ends[0].max(ends[1]) - 14.0).abs() < 0.1, "{:?}", k[0]);
+}
+
+/// Two bosses (bore radius 4, 3 long) on one axis with a gap of 45 (over 4 diameters, 32) stay
+/// two keep-outs; at a gap of 30 they are one.
+#[test]
+fn coaxial_bores_far_apart_are_two_keep_outs() {
+    for (gap, n) in [(45.0, 2), (30.0, 1)] {
+        let bodies = vec![("boss_a".to_string(), ring(DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48)), ("boss_b".to_string(), ring(DVec3::new(4.5 + gap, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48))];
+        let (k, _) = keep_outs(&bodies);
+        assert_eq!(k.len(), n, "gap {gap}: {k:?}");
+    }
 }

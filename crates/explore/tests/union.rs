@@ -3,7 +3,8 @@
 //! checked against box volumes.
 
 use glam::DVec3;
-use medialcad_explore::union::{fe_solid, part_solid, pieces, resolve_part, split_pinched_vertices, union_all, CAVITY_FILL, DROPPED_WARNING, FILLED_BODY};
+use medialcad_explore::boundary::flatten_planes;
+use medialcad_explore::union::{fe_solid, part_solid, pieces, resolve_part, split_pinched_vertices, union_all, Trim, CAVITY_FILL, DROPPED_WARNING, FILLED_BODY};
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
@@ -45,7 +46,7 @@ fn boxes_touching_at_a_corner_are_split_and_the_larger_kept() {
     let split = split_pinched_vertices(&joined);
     assert_eq!(split.positions.len(), joined.positions.len() + 1);
     assert_eq!(pieces(&split).len(), 2);
-    let fe = fe_solid("corner boxes", &both(&big, &small), &[], None).expect("solid");
+    let fe = fe_solid("corner boxes", &both(&big, &small), &[], Trim::None).expect("solid");
     assert!((fe.solid.signed_volume() - 8.0).abs() < 1e-9 && fe.report.dropped.len() == 1 && (fe.report.dropped[0] - 1.0).abs() < 1e-9, "{:?}", fe.report);
     assert!((fe.union.signed_volume() - 9.0).abs() < 1e-9);
 }
@@ -69,7 +70,7 @@ fn small_cavities_are_filled_and_detached_pieces_dropped() {
     let detached = box_mesh(DVec3::splat(12.0), DVec3::splat(12.5));
     const { assert!(0.125 < CAVITY_FILL * 1000.0 && 27.0 > CAVITY_FILL * 1000.0) };
     let part = both(&both(&both(&cube, &small), &large), &detached);
-    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let fe = fe_solid("cube", &part, &[], Trim::None).expect("solid");
     let r = &fe.report;
     assert!(r.filled_cavities.len() == 1 && (r.filled_cavities[0] - 0.125).abs() < 1e-9, "{r:?}");
     assert!(r.dropped.len() == 1 && (r.dropped[0] - 0.125).abs() < 1e-9, "{r:?}");
@@ -86,7 +87,7 @@ fn small_cavities_are_filled_and_detached_pieces_dropped() {
 #[test]
 fn a_cube_with_a_small_cavity_becomes_one_body() {
     let part = both(&box_mesh(DVec3::ZERO, DVec3::splat(10.0)), &cavity(DVec3::splat(2.0), DVec3::splat(2.5)));
-    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let fe = fe_solid("cube", &part, &[], Trim::None).expect("solid");
     let (_, check) = check_and_repair(&fe.solid, &RepairOptions::default()).expect("checked");
     assert_eq!(check.bodies.len(), 1, "{:?}", check.bodies);
     assert!((fe.solid.signed_volume() - 1000.0).abs() < 1e-9 && fe.report.filled_cavities.len() == 1, "{:?}", fe.report);
@@ -103,7 +104,7 @@ fn the_filled_cavities_together_stay_below_the_limit() {
         part = both(&part, &cavity(lo, lo + DVec3::splat(0.5)));
     }
     const { assert!(7.0 * 0.125 <= CAVITY_FILL * 999.0 && 8.0 * 0.125 > CAVITY_FILL * 999.0) };
-    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let fe = fe_solid("cube", &part, &[], Trim::None).expect("solid");
     let r = &fe.report;
     assert_eq!(r.filled_cavities.len(), 7, "{r:?}");
     assert!((fe.solid.signed_volume() - 999.875).abs() < 1e-9, "{r:?}");
@@ -117,7 +118,7 @@ fn a_large_dropped_piece_is_a_warning_and_its_cavity_is_not_listed() {
     let detached = both(&box_mesh(DVec3::splat(12.0), DVec3::splat(15.0)), &cavity(DVec3::splat(13.0), DVec3::splat(13.5)));
     let part = both(&box_mesh(DVec3::ZERO, DVec3::splat(10.0)), &detached);
     const { assert!(26.875 > DROPPED_WARNING * 1000.0) };
-    let fe = fe_solid("cube", &part, &[], None).expect("solid");
+    let fe = fe_solid("cube", &part, &[], Trim::None).expect("solid");
     let r = &fe.report;
     assert!(r.dropped.len() == 1 && (r.dropped[0] - 27.0).abs() < 1e-9, "{r:?}");
     assert!(r.notes.iter().any(|n| n.contains("warning: detached pieces dropped")), "{r:?}");
@@ -138,10 +139,10 @@ fn a_plate_spanning_a_notch_is_joined() {
     assert!((part.signed_volume() - 2.5).abs() < 1e-9);
     let plate = box_mesh(DVec3::new(0.5, 0.2, 0.6), DVec3::new(2.5, 0.8, 0.9));
     let bodies = vec![("plate".to_string(), plate)];
-    let fe = part_solid("U", &part, &bodies, None, None).expect("solid");
+    let fe = part_solid("U", &part, &bodies, Trim::None, None).expect("solid");
     assert!(fe.report.unjoined_bodies.is_empty(), "{:?}", fe.report);
     assert!((fe.solid.signed_volume() - 2.68).abs() < 1e-9, "{}", fe.solid.signed_volume());
-    let frozen = part_solid("U", &part, &bodies, None, Some(&["plate".to_string()])).expect("solid");
+    let frozen = part_solid("U", &part, &bodies, Trim::None, Some(&["plate".to_string()])).expect("solid");
     let (name, outside) = &frozen.report.unjoined_bodies[0];
     assert!(name == "plate" && (outside - 0.5).abs() < 0.05 && *outside > FILLED_BODY, "{:?}", frozen.report);
     assert!((frozen.solid.signed_volume() - 2.5).abs() < 1e-9 && frozen.report.notes.len() == 1, "{:?}", frozen.report);
@@ -196,7 +197,8 @@ fn part_and_pad_clipped_to_a_slightly_curved_face_do_not_cross() {
     let space = grid_box(DVec3::ZERO, DVec3::new(10.0, 10.0, 4.0), 8, 3e-8);
     let part = box_mesh(DVec3::new(2.0, 2.0, 1.0), DVec3::new(8.0, 8.0, 5.0));
     let pad = box_mesh(DVec3::new(1.0, 1.0, 3.0), DVec3::new(6.0, 6.0, 4.0));
-    let fe = fe_solid("part", &part, &[("pad".into(), pad)], Some(&space)).expect("solid");
+    let space = flatten_planes(&space);
+    let mut fe = fe_solid("part", &part, &[("pad".into(), pad)], Trim::Clip(&space)).expect("solid");
     assert_eq!(fe.report.self_intersections, 0, "{:?}", fe.report);
     assert_eq!(fe.report.pieces, 1, "{:?}", fe.report);
     let top = fe.solid.positions.iter().map(|p| p.z).fold(f64::NEG_INFINITY, f64::max);
@@ -207,6 +209,17 @@ fn part_and_pad_clipped_to_a_slightly_curved_face_do_not_cross() {
     assert!((v - 117.0).abs() < 0.1, "volume {v}");
     assert!((fe.union.signed_volume() - (144.0 + 25.0 - 16.0)).abs() < 1e-6, "union {}", fe.union.signed_volume());
     // Clipped off: the part above z = 4, 6 x 6 x 1, measured on the pad as given (the moved-out
-    // pad would make it about 0.03 low).
+    // pad makes it about 0.03 low until measured).
+    let moved = fe.report.clipped_volume;
+    assert!(moved < 36.0 - 1e-3 && moved > 35.9, "clipped, bodies moved out: {moved}");
+    fe.measure_clipped_volume(Trim::Clip(&space));
     assert!((fe.report.clipped_volume - 36.0).abs() < 1e-5, "clipped {}", fe.report.clipped_volume);
+    assert!(fe.report.notes.is_empty(), "{:?}", fe.report.notes);
+    // When the measuring intersection fails (here: a design space that is not closed), the
+    // figure of the moved-out pad stays, with a note.
+    let open = TriMesh::new(space.positions.clone(), space.triangles[1..].to_vec());
+    fe.report.clipped_volume = moved;
+    fe.measure_clipped_volume(Trim::Clip(&open));
+    assert_eq!(fe.report.clipped_volume, moved);
+    assert!(fe.report.notes.len() == 1 && fe.report.notes[0].starts_with("clipped volume measured on the bodies moved out"), "{:?}", fe.report.notes);
 }

@@ -24,22 +24,33 @@ use crate::voronoi::Voronoi;
 /// Welded balls tried as containers of a pole ball: the nearest centres to the pole.
 const NEAREST: usize = 8;
 
-/// Adds to the `welded` surface (its mesh, vertex tetrahedra and edge face counts kept up to
-/// date) the inner poles (`poles[s]`: the pole tetrahedron of sample `s`) of the samples no
-/// vertex of the mesh touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among the
-/// 8 nearest centres (found on a [`crate::near::CellGrid`] with cells of side `tolerance`) contains
-/// up to `tolerance` (`|p - c| + r_p <= r + tolerance`), with the edges of
-/// `surface_edges` between two such samples as isolated edges. Returns the number of samples
-/// filled. Deterministic: samples in index order.
-pub fn add_uncovered_poles(
-    welded: &mut Subcomplex,
+/// The poles to add to a welded surface (see [`uncovered_poles`]).
+#[derive(Debug, Clone, Default)]
+pub struct UncoveredPoles {
+    /// The pole tetrahedra that become new vertices, in the order they are appended.
+    tets: Vec<u32>,
+    /// Isolated edges between the poles of uncovered samples, as vertex indices of the welded
+    /// surface with the new vertices appended.
+    edges: Vec<[u32; 2]>,
+    /// The number of samples filled.
+    samples: usize,
+}
+
+/// The inner poles (`poles[s]`: the pole tetrahedron of sample `s`) of the samples no vertex of
+/// the `welded` surface touches and whose pole ball `B(p, r_p)` no welded ball `B(c, r)` among
+/// the 8 nearest centres (found on a [`crate::near::CellGrid`] with cells of side `tolerance`)
+/// contains up to `tolerance` (`|p - c| + r_p <= r + tolerance`), with the edges of
+/// `surface_edges` between two such samples as isolated edges. Reads only the surface's
+/// vertices and vertex tetrahedra (not its edges). Deterministic: samples in index order.
+pub fn uncovered_poles(
+    welded: &Subcomplex,
     del: &Delaunay,
     vor: &Voronoi,
     poles: &[Option<u32>],
     surface_edges: &[[u32; 2]],
     tolerance: f64,
-) -> usize {
-    let Subcomplex { mesh, tets, face_counts } = welded;
+) -> UncoveredPoles {
+    let Subcomplex { mesh, tets, .. } = welded;
     let n = poles.len();
     let mut covered = vec![false; n];
     for &t in tets.iter() {
@@ -51,7 +62,7 @@ pub fn add_uncovered_poles(
     }
     let candidates: Vec<usize> = (0..n).filter(|&s| !covered[s] && poles[s].is_some()).collect();
     if candidates.is_empty() {
-        return 0;
+        return UncoveredPoles::default();
     }
     let contained: Vec<bool> = match crate::near::CellGrid::new(&mesh.centres, tolerance.max(f64::MIN_POSITIVE)) {
         None => vec![false; candidates.len()],
@@ -72,28 +83,40 @@ pub fn add_uncovered_poles(
         vertex_of_tet[t as usize] = i as u32;
     }
     let mut vertex_of_sample = vec![u32::MAX; n];
-    let mut filled = 0;
+    let mut added = UncoveredPoles::default();
     for s in 0..n {
         let Some(t) = poles[s].filter(|_| !covered[s]) else { continue };
         let slot = &mut vertex_of_tet[t as usize];
         if *slot == u32::MAX {
-            *slot = mesh.centres.len() as u32;
-            mesh.centres.push(vor.centres[t as usize]);
-            mesh.radii.push(vor.radii[t as usize]);
-            tets.push(t);
+            *slot = (mesh.centres.len() + added.tets.len()) as u32;
+            added.tets.push(t);
         }
         vertex_of_sample[s] = *slot;
-        filled += 1;
+        added.samples += 1;
     }
-    if filled > 0 {
-        let extra: Vec<[u32; 2]> = surface_edges
+    if added.samples > 0 {
+        added.edges = surface_edges
             .iter()
             .filter_map(|&[a, b]| {
                 let (va, vb) = (*vertex_of_sample.get(a as usize)?, *vertex_of_sample.get(b as usize)?);
                 (va != u32::MAX && vb != u32::MAX && va != vb).then_some([va, vb])
             })
             .collect();
-        add_isolated_edges(&mut mesh.edges, face_counts, &extra);
     }
-    filled
+    added
+}
+
+/// Appends the `added` poles of [`uncovered_poles`] to the `welded` surface (whose edges and face
+/// counts are set) as vertices and isolated edges; returns the number of samples filled.
+pub fn add_uncovered_poles(welded: &mut Subcomplex, vor: &Voronoi, added: &UncoveredPoles) -> usize {
+    let Subcomplex { mesh, tets, face_counts } = welded;
+    for &t in &added.tets {
+        mesh.centres.push(vor.centres[t as usize]);
+        mesh.radii.push(vor.radii[t as usize]);
+        tets.push(t);
+    }
+    if !added.edges.is_empty() {
+        add_isolated_edges(&mut mesh.edges, face_counts, &added.edges);
+    }
+    added.samples
 }

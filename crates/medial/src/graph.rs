@@ -93,17 +93,15 @@ impl Adjacency {
         Self { offsets, items }
     }
 
-    /// Rows given one by one, in order.
-    pub fn from_rows<R: AsRef<[u32]>>(rows: &[R]) -> Self {
+    /// Rows given one by one, in order (copied into place in parallel).
+    pub fn from_rows<R: AsRef<[u32]> + Sync>(rows: &[R]) -> Self {
         let mut offsets = Vec::with_capacity(rows.len() + 1);
         offsets.push(0);
         for r in rows {
             offsets.push(offsets[offsets.len() - 1] + r.as_ref().len());
         }
-        let mut items = Vec::with_capacity(offsets[rows.len()]);
-        for r in rows {
-            items.extend_from_slice(r.as_ref());
-        }
+        let mut items = vec![0; offsets[rows.len()]];
+        split_rows_mut(&mut items, &offsets).into_par_iter().zip(rows).with_min_len(ROW_CHUNK).for_each(|(out, r)| out.copy_from_slice(r.as_ref()));
         Self { offsets, items }
     }
 

@@ -3,7 +3,7 @@
 //! single-layer medial surface as a Voronoi subcomplex, and the paper's post-processing.
 //!
 //! Stages of [`medial_axis`]: [`samples`] (pre-smoothing, normals) -> [`delaunay`] ->
-//! [`voronoi`] (circumcentres, inside test) -> [`poles`] -> [`medial_surface`] (with the
+//! [`voronoi`] (circumcentres, inside test) -> [`poles`] beside [`medial_surface`] (with the
 //! poles of uncovered samples, [`coverage`]) -> [`postprocess`]; [`ma_format`] reads and writes the `.ma` exchange format.
 
 pub mod coverage;
@@ -168,23 +168,30 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     // inside a re-measured ball; found exactly by a Delaunay walk from the ball's touching
     // samples (see [`distance::DelaunayWalk`]).
     let radius_at = |c: glam::DVec3, touching: &[u32]| nearest.distance(c, touching);
-    let (pole_tets, pole_mesh) = stage(progress, &mut stats, "poles", || {
-        let pole_tets = poles::inner_poles(points.len(), &del, &vor);
-        let mesh = poles::pole_mesh(points, (&surface.triangles, &surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
-        (pole_tets, mesh)
-    });
-    let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
-    stats.pole_fallbacks = fallbacks;
     let criteria = medial_surface::FaceCriteria {
         min_edge_length: 2.0 * options.lambda_fraction * mean_edge,
         min_separation_angle: options.min_separation_angle_deg.to_radians(),
     };
-    let raw = stage(progress, &mut stats, "medial surface", || {
+    // The poles and the uncovered samples need only the Voronoi subcomplex's vertices: they are
+    // found while its edges are sorted (on one thread).
+    let ((poles, fallbacks), raw) = stage(progress, &mut stats, "poles and medial surface", || {
         let cycles = medial_surface::select_faces(points, &del, &vor, &criteria);
         let mut welded = medial_surface::faces_to_mesh(&del, &vor, &cycles);
-        let filled = coverage::add_uncovered_poles(&mut welded, &del, &vor, &pole_tets, &poles.edges, mean_edge);
-        (cycles.len(), filled, welded)
-    });
+        let ((edges, counts), (pole_mesh, uncovered)) = rayon::join(
+            || welded.face_edges(),
+            || {
+                let pole_tets = poles::inner_poles(points.len(), &del, &vor);
+                let mesh = poles::pole_mesh(points, (&surface.triangles, &surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
+                let uncovered = mesh.as_ref().map(|(p, _)| coverage::uncovered_poles(&welded, &del, &vor, &pole_tets, &p.edges, mean_edge));
+                (mesh, uncovered)
+            },
+        );
+        let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
+        (welded.mesh.edges, welded.face_counts) = (edges, counts);
+        let filled = uncovered.map_or(0, |u| coverage::add_uncovered_poles(&mut welded, &vor, &u));
+        Ok::<_, MedialError>(((poles, fallbacks), (cycles.len(), filled, welded)))
+    })?;
+    stats.pole_fallbacks = fallbacks;
     stats.voronoi_faces = raw.0;
     stats.pole_filled_samples = raw.1;
     let medial = stage(progress, &mut stats, "post-processing", || {

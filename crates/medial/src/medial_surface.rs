@@ -167,6 +167,12 @@ pub struct Subcomplex {
 }
 
 impl Subcomplex {
+    /// The sorted unique edges of the faces and their face counts ([`edges_and_face_counts`]),
+    /// for `mesh.edges` and `face_counts`.
+    pub fn face_edges(&self) -> (Vec<[u32; 2]>, Vec<u32>) {
+        edges_and_face_counts(&self.mesh.faces, &[])
+    }
+
     /// Row `i`: the touching samples of vertex `i`, the four samples of its tetrahedron in
     /// `del`, ascending, as one flat table.
     pub fn touching(&self, del: &Delaunay) -> Adjacency {
@@ -191,6 +197,8 @@ pub(crate) fn sorted_tet(del: &Delaunay, t: u32) -> [u32; 4] {
 
 /// The medial surface mesh of the selected faces (`cycles`, see [`select_faces`]): Voronoi
 /// vertices renumbered in first-use order, each face fan-triangulated from its first vertex.
+/// Its edges and face counts are left empty: [`Subcomplex::face_edges`] gives them (a serial
+/// sort, which [`crate::medial_axis`] runs beside the poles).
 pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subcomplex {
     let mut index = vec![u32::MAX; del.tets.len()];
     let mut used = Vec::new();
@@ -212,6 +220,5 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
             (1..ids.len().saturating_sub(1)).map(move |k| [id(0), id(k), id(k + 1)])
         })
         .collect();
-    let (edges, face_counts) = edges_and_face_counts(&faces, &[]);
-    Subcomplex { mesh: MedialMesh { centres, radii, edges, faces, touching: Vec::new() }, tets: used, face_counts }
+    Subcomplex { mesh: MedialMesh { centres, radii, edges: Vec::new(), faces, touching: Vec::new() }, tets: used, face_counts: Vec::new() }
 }

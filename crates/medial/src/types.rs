@@ -1,6 +1,7 @@
 //! The medial mesh: medial ball centres and radii with their connectivity (paper section 3.2).
 
 use glam::DVec3;
+use rayon::slice::ParallelSliceMut;
 
 /// A discrete Medial Axis Transform: balls (centre, radius) connected by edges and triangles,
 /// possibly non-manifold; the in-memory form of the Q-MAT / Coverage Axis `.ma` file.
@@ -72,9 +73,14 @@ pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u3
 /// sorting the existing edges again.
 pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
     let mut extra: Vec<[u32; 2]> = extra.iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
-    extra.sort_unstable();
+    extra.par_sort_unstable();
     extra.dedup();
+    if extra.is_empty() {
+        return;
+    }
     let (old_edges, old_counts) = (std::mem::take(edges), std::mem::take(counts));
+    edges.reserve(old_edges.len() + extra.len());
+    counts.reserve(old_edges.len() + extra.len());
     let (mut i, mut j) = (0, 0);
     while i < old_edges.len() || j < extra.len() {
         if j == extra.len() || (i < old_edges.len() && old_edges[i] <= extra[j]) {

@@ -15,6 +15,11 @@ const ROWS_PER_TASK: usize = 256;
 /// Entries per task of the column-wise dot products (fixed chunks: deterministic sums).
 const DOT_CHUNK: usize = 4096;
 
+/// Fewest rows per rayon task of the vector updates and dot products: a SIMP grid of some
+/// thousand elements runs them on one thread (a few microseconds each, less than a task's
+/// hand-over to the other core, which on a loaded machine may wait for a time slice).
+const MIN_VECTOR_ROWS: usize = 1 << 15;
+
 /// The row-interleaved block of the free-dof parts of full-length vectors (one column each).
 pub fn interleave(system: &ReducedStiffness, vectors: &[Vec<f64>]) -> Vec<f64> {
     let m = vectors.len();
@@ -87,6 +92,7 @@ pub fn block_dot(a: &[f64], b: &[f64], k: usize) -> Vec<f64> {
     let parts: Vec<Vec<f64>> = a
         .par_chunks(DOT_CHUNK * k)
         .zip(b.par_chunks(DOT_CHUNK * k))
+        .with_min_len(MIN_VECTOR_ROWS / DOT_CHUNK)
         .map(|(x, y)| {
             let mut s = vec![0.0; k];
             for (xr, yr) in x.chunks(k).zip(y.chunks(k)) {
@@ -120,7 +126,7 @@ pub fn block_pcg(
     if x.iter().any(|v| *v != 0.0) {
         let mut ax = vec![0.0; n];
         block_mul(a, x, &mut ax, k);
-        r.par_iter_mut().zip(&ax).for_each(|(ri, axi)| *ri -= axi);
+        r.par_iter_mut().zip(&ax).with_min_len(MIN_VECTOR_ROWS * k).for_each(|(ri, axi)| *ri -= axi);
     }
     let mut iterations = vec![0usize; k];
     let residual_ok = |r: &[f64]| -> Vec<bool> {
@@ -145,8 +151,8 @@ pub fn block_pcg(
             )));
         }
         let alpha: Vec<f64> = (0..k).map(|c| if done[c] { 0.0 } else { rz[c] / pq[c] }).collect();
-        x.par_chunks_mut(k).zip(p.par_chunks(k)).for_each(|(xr, pr)| (0..k).for_each(|c| xr[c] += alpha[c] * pr[c]));
-        r.par_chunks_mut(k).zip(q.par_chunks(k)).for_each(|(rr, qr)| (0..k).for_each(|c| rr[c] -= alpha[c] * qr[c]));
+        x.par_chunks_mut(k).zip(p.par_chunks(k)).with_min_len(MIN_VECTOR_ROWS).for_each(|(xr, pr)| (0..k).for_each(|c| xr[c] += alpha[c] * pr[c]));
+        r.par_chunks_mut(k).zip(q.par_chunks(k)).with_min_len(MIN_VECTOR_ROWS).for_each(|(rr, qr)| (0..k).for_each(|c| rr[c] -= alpha[c] * qr[c]));
         (0..k).filter(|&c| !done[c]).for_each(|c| iterations[c] += 1);
         done = residual_ok(&r).iter().zip(&done).map(|(now, before)| *now || *before).collect();
         if done.iter().all(|d| *d) {
@@ -156,7 +162,7 @@ pub fn block_pcg(
         let rz_new = block_dot(&r, &z, k);
         let beta: Vec<f64> = (0..k).map(|c| if done[c] { 0.0 } else { rz_new[c] / rz[c] }).collect();
         rz = rz_new;
-        p.par_chunks_mut(k).zip(z.par_chunks(k)).for_each(|(pr, zr)| (0..k).for_each(|c| pr[c] = zr[c] + beta[c] * pr[c]));
+        p.par_chunks_mut(k).zip(z.par_chunks(k)).with_min_len(MIN_VECTOR_ROWS).for_each(|(pr, zr)| (0..k).for_each(|c| pr[c] = zr[c] + beta[c] * pr[c]));
     }
     if done.iter().all(|d| *d) {
         return Ok(iterations);

@@ -10,6 +10,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch, LltRegularization};
 use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLltRef, SymbolicSupernodalCholesky};
 use faer::sparse::linalg::cholesky::{CholeskySymbolicParams, SymbolicCholeskyRaw};
@@ -44,7 +45,8 @@ pub struct HalvesFactor {
     schur: Mat<f32>,
 }
 
-/// A half's L_h (dense, lower) and C_h = L_h L_h^T on the separator.
+/// A half's L_h (dense, lower) and the lower triangle of C_h = L_h L_h^T on the separator (the
+/// dense Cholesky reads only that triangle).
 type HalfSeparator = (Mat<f32>, Mat<f32>);
 
 /// The supernodal structure of a part's analysis (the halves are analysed supernodal).
@@ -137,8 +139,19 @@ impl Halves {
                 return Ok(None);
             }
             let trailing = trailing_factor(supernodal(part)?, values, ns);
+            // C_h = L_h L_h^T, its lower triangle only (a third of the full product's flops).
             let mut update = Mat::zeros(ns, ns);
-            matmul(update.as_mut(), Accum::Replace, trailing.as_ref(), trailing.transpose(), 1.0f32, Par::Seq);
+            triangular::matmul(
+                update.as_mut(),
+                BlockStructure::TriangularLower,
+                Accum::Replace,
+                trailing.as_ref(),
+                BlockStructure::TriangularLower,
+                trailing.transpose(),
+                BlockStructure::TriangularUpper,
+                1.0f32,
+                Par::Seq,
+            );
             Ok(Some((trailing, update)))
         };
         let ([v0, v1], [m0, m1]) = (&mut values, &mut matrices);

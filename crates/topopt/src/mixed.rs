@@ -33,8 +33,11 @@ enum Numeric {
 
 /// The symbolic analysis of one pattern and its latest numeric factor.
 pub struct MixedCholesky {
-    /// The whole matrix in elimination order (the f32 factor without halves, and the f64 one).
-    whole: Part,
+    /// The elimination order of the rows.
+    order: Vec<u32>,
+    /// The whole matrix in elimination order (the f32 factor without halves, and the f64 one):
+    /// with halves, analysed only when the f64 fall-back needs it.
+    whole: Option<Part>,
     halves: Option<Halves>,
     /// Number of matrix values of the analysed pattern.
     matrix_len: usize,
@@ -55,24 +58,43 @@ impl MixedCholesky {
         if a.n_cols != n {
             return Err(TopoptError::Study(format!("Cholesky of a {n} x {} matrix", a.n_cols)));
         }
-        let inverse = inverse_permutation(order, n).map_err(TopoptError::Study)?;
-        let whole = Part::new(a, order.to_vec(), &inverse, Default::default())?;
+        inverse_permutation(order, n).map_err(TopoptError::Study)?;
         let halves = match halves {
             Some(halves) => Halves::new(a, order, halves)?,
             None => None,
         };
-        Ok(MixedCholesky { whole, halves, matrix_len: a.values.len(), numeric: Numeric::Single(Vec::new()), single_matrix: Vec::new() })
+        let mut cholesky = MixedCholesky {
+            order: order.to_vec(),
+            whole: None,
+            halves,
+            matrix_len: a.values.len(),
+            numeric: Numeric::Single(Vec::new()),
+            single_matrix: Vec::new(),
+        };
+        if cholesky.halves.is_none() {
+            cholesky.whole_part(a)?;
+        }
+        Ok(cholesky)
+    }
+
+    /// The whole matrix's part, analysed on first use.
+    fn whole_part(&mut self, a: &CsrMatrix) -> Result<&Part, TopoptError> {
+        if self.whole.is_none() {
+            let inverse = inverse_permutation(&self.order, a.n_rows).map_err(TopoptError::Study)?;
+            self.whole = Some(Part::new(a, self.order.clone(), &inverse, Default::default())?);
+        }
+        analysed(&self.whole)
     }
 
     /// An error if `a` does not have the analysed pattern's size.
     fn check(&self, a: &CsrMatrix) -> Result<(), TopoptError> {
-        if a.n_rows != self.whole.rows.len() || a.values.len() != self.matrix_len {
+        if a.n_rows != self.order.len() || a.values.len() != self.matrix_len {
             return Err(TopoptError::Study(format!(
                 "Cholesky of a {} x {} matrix with {} values, analysed for {} rows and {} values",
                 a.n_rows,
                 a.n_cols,
                 a.values.len(),
-                self.whole.rows.len(),
+                self.order.len(),
                 self.matrix_len
             )));
         }
@@ -112,7 +134,8 @@ impl MixedCholesky {
             Numeric::Single(v) => v,
             _ => Vec::new(),
         };
-        if self.whole.factorize(a, &mut self.single_matrix, &mut single, |v| v as f32)? {
+        let whole = analysed(&self.whole)?;
+        if whole.factorize(a, &mut self.single_matrix, &mut single, |v| v as f32)? {
             self.numeric = Numeric::Single(single);
             return Ok(());
         }
@@ -122,7 +145,7 @@ impl MixedCholesky {
     /// Numeric factorization of `a` in f64; a non-positive pivot is `Singular`.
     fn factorize_double(&mut self, a: &CsrMatrix) -> Result<(), TopoptError> {
         let (mut matrix, mut double) = (Vec::new(), Vec::new());
-        if !self.whole.factorize(a, &mut matrix, &mut double, |v| v)? {
+        if !self.whole_part(a)?.factorize(a, &mut matrix, &mut double, |v| v)? {
             return Err(TopoptError::Fem(medialcad_fem::FemError::Singular(
                 "Cholesky found a non-positive pivot: the model is not fixed against all rigid-body motions".into(),
             )));
@@ -144,11 +167,12 @@ impl MixedCholesky {
         tolerance: f64,
     ) -> Result<Vec<usize>, TopoptError> {
         self.check(a)?;
-        let order = &self.whole.rows;
+        let order = &self.order;
         let refined = match &self.numeric {
             Numeric::Single(values) => {
-                let llt = LltRef::new(&self.whole.symbolic, values);
-                let mut scratch = scratch::<f32>(&self.whole.symbolic, k)?;
+                let symbolic = &analysed(&self.whole)?.symbolic;
+                let llt = LltRef::new(symbolic, values);
+                let mut scratch = scratch::<f32>(symbolic, k)?;
                 let precond = |r: &[f64], z: &mut [f64]| {
                     let scale = column_scales(r, k);
                     let mut block = reordered_block(order, r, k, |v, c| (v / scale[c]) as f32);
@@ -174,14 +198,19 @@ impl MixedCholesky {
         let Numeric::Double(values) = &self.numeric else {
             return Err(TopoptError::Study("the f64 Cholesky factor is missing".into()));
         };
-        let order = &self.whole.rows;
+        let (order, symbolic) = (&self.order, &analysed(&self.whole)?.symbolic);
         let mut block = reordered_block(order, b, k, |v, _| v);
-        let mut scratch = scratch::<f64>(&self.whole.symbolic, k)?;
+        let mut scratch = scratch::<f64>(symbolic, k)?;
         let rhs = MatMut::from_column_major_slice_mut(&mut block, order.len(), k);
-        LltRef::new(&self.whole.symbolic, values).solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut scratch));
+        LltRef::new(symbolic, values).solve_in_place_with_conj(Conj::No, rhs, Par::Seq, MemStack::new(&mut scratch));
         restore_block(order, &block, x, k, |v, _| v);
         Ok(vec![0; k])
     }
+}
+
+/// The analysed whole part, or an error if it is missing.
+fn analysed(whole: &Option<Part>) -> Result<&Part, TopoptError> {
+    whole.as_ref().ok_or_else(|| TopoptError::Study("the whole Cholesky analysis is missing".into()))
 }
 
 /// CG on A X = B preconditioned by `precond` from the guess in `x`: the steps per column, or

@@ -52,19 +52,27 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn single_precision_factor_refined_to_double_accuracy() {
-    refined_to_double_accuracy(16, false);
+    refined_to_double_accuracy(16, false, false);
 }
 
 /// The same with the f32 factors of the two halves of the first nested-dissection cut and the
 /// dense factor of their separator's Schur complement.
 #[test]
 fn halves_factor_refined_to_double_accuracy() {
-    refined_to_double_accuracy(40, true);
+    refined_to_double_accuracy(40, true, false);
+}
+
+/// A residual target of zero, which CG on the f32 factor of the halves cannot meet, falls back to
+/// the f64 factor of the whole matrix (analysed only then) and its direct solve.
+#[test]
+fn halves_fall_back_to_the_whole_double_factor() {
+    refined_to_double_accuracy(40, true, true);
 }
 
 /// The f32 factor (of the halves, with `split`) of a high-contrast stiffness on the cantilever
-/// of length `nelx`, refined by CG, meets the residual 1e-10 and the f64 factor's compliance.
-fn refined_to_double_accuracy(nelx: usize, split: bool) {
+/// of length `nelx`, refined by CG, meets the residual 1e-10 and the f64 factor's compliance;
+/// with `fall_back`, asked for a zero residual, the f64 factor's direct solve does.
+fn refined_to_double_accuracy(nelx: usize, split: bool, fall_back: bool) {
     let (grid, fixed, loads) = cantilever_of_length(nelx);
     let ke = Hex8Stiffness::unit_cube(0.3).unwrap();
     let system = ReducedStiffness::new(grid, &fixed).unwrap();
@@ -77,8 +85,11 @@ fn refined_to_double_accuracy(nelx: usize, split: bool) {
     let (f, g) = (system.restrict(&loads[0]), system.restrict(&loads[1]));
     let b: Vec<f64> = f.iter().zip(&g).flat_map(|(a, b)| [*a, *b]).collect();
     let mut x = vec![0.0; b.len()];
-    let steps = factor.solve(&k, &b, &mut x, 2, 1e-10).unwrap();
-    assert!(steps.iter().all(|&s| s > 0 && s < 10), "{steps:?}");
+    let steps = factor.solve(&k, &b, &mut x, 2, if fall_back { 0.0 } else { 1e-10 }).unwrap();
+    match fall_back {
+        true => assert!(steps == [0, 0] && !factor.is_single(), "{steps:?}"),
+        false => assert!(steps.iter().all(|&s| s > 0 && s < 10), "{steps:?}"),
+    }
     let double = CholeskyFactor::new(&k).unwrap();
     for (c, rhs) in [f, g].iter().enumerate() {
         let u: Vec<f64> = x.iter().skip(c).step_by(2).copied().collect();

@@ -183,8 +183,8 @@ pub struct Designer<'a> {
     pub bodies: &'a [(String, TriMesh)],
     /// The bodies the reconstruction fills, left out of every design (the decision frozen).
     pub left_out: &'a [String],
-    /// The design-space surface every design is clipped to before FE, when the study asks.
-    pub clip: Option<&'a TriMesh>,
+    /// What every design's solid for FE is cut to (the reconstruction's).
+    pub trim: crate::union::Trim<'a>,
     pub containment_samples: usize,
     /// Where FE runs of evaluations write their results (one subfolder each, removed after).
     pub scratch: PathBuf,
@@ -211,7 +211,7 @@ impl Designer<'_> {
     /// non-design bodies.
     pub fn measure(&self, built: &Built) -> Result<Measured, ExploreError> {
         let start = Instant::now();
-        let part = crate::union::part_solid("design", &built.limit, self.bodies, self.clip, Some(self.left_out))?;
+        let part = crate::union::part_solid("design", &built.limit, self.bodies, self.trim, Some(self.left_out))?;
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
