@@ -12,6 +12,7 @@ pub mod union_find;
 pub mod check;
 pub mod geometry;
 pub mod remesh;
+pub mod contour;
 pub mod smooth;
 pub mod subdivide;
 pub mod atomic;

@@ -6,9 +6,8 @@ use medialcad_fem::Material;
 use crate::TopoptError;
 
 /// Corner offsets (in element units) of the Hex8 nodes in local order: the bottom face z = 0
-/// counter-clockwise seen from +z, then the top face z = 1.
-pub const CORNERS: [[usize; 3]; 8] =
-    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
+/// counter-clockwise seen from +z, then the top face z = 1 (the marching-cubes corner order).
+pub use medialcad_mesh::contour::CORNERS;
 
 /// The 24 x 24 stiffness of a unit cube with E = 1 (dofs 3 a + {x, y, z} of local node a, as in
 /// top3d's `lk_H8`); the element of edge h and modulus E has stiffness E h times this matrix.

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 use medialcad_mesh::TriMesh;
-use medialcad_topopt::output::marching::marching_cubes;
+use medialcad_mesh::contour::marching_cubes;
 use medialcad_topopt::output::proposal::proposal_surface;
 use medialcad_topopt::Grid;
 
@@ -31,7 +31,7 @@ fn all_256_cases_are_closed_and_outward() {
     for mask in 1..256usize {
         let mut values = vec![0.0; 64];
         for c in 0..8 {
-            let [i, j, k] = medialcad_topopt::hex8::CORNERS[c];
+            let [i, j, k] = medialcad_mesh::contour::CORNERS[c];
             values[(i + 1) + 4 * ((j + 1) + 4 * (k + 1))] = if mask >> c & 1 == 1 { 1.0 } else { 0.0 };
         }
         let mesh = marching_cubes(&values, [4, 4, 4], DVec3::ZERO, 1.0, 0.5);

@@ -2,7 +2,6 @@
 //! convergence PNG.
 
 pub mod history;
-pub mod marching;
 pub mod plot;
 pub mod proposal;
 pub mod vti;

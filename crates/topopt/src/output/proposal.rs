@@ -11,7 +11,7 @@ use glam::DVec3;
 use medialcad_mesh::union_find::UnionFind;
 use medialcad_mesh::TriMesh;
 
-use super::marching::marching_cubes;
+use medialcad_mesh::contour::marching_cubes;
 use crate::grid::Grid;
 
 /// Pieces with fewer elements than this fraction of the largest piece are islands.

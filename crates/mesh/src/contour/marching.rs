@@ -9,9 +9,12 @@
 use std::collections::HashMap;
 
 use glam::DVec3;
-use medialcad_mesh::TriMesh;
+use crate::TriMesh;
 
-use crate::hex8::CORNERS;
+/// The cube's corners as lattice offsets: the bottom face z = 0 counter-clockwise seen from +z,
+/// then the top face z = 1 (also the Hex8 element's node order).
+pub const CORNERS: [[usize; 3]; 8] =
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
 
 /// The cube's 12 edges as corner pairs (local order of [`CORNERS`]).
 const EDGES: [[usize; 2]; 12] =
