@@ -439,3 +439,29 @@ fn coaxial_bores_far_apart_are_two_keep_outs() {
         assert_eq!(k.len(), n, "gap {gap}: {k:?}");
     }
 }
+
+/// The GE load selectors (fe_models/ge_bracket.toml) lie on the rings' bore walls
+/// (tests/data/ge_bracket/jetEngineSolidDomainFine.stl): each selects all the facets of one hole
+/// cylinder of the rings and no other facet of them, and its axial range reaches at most 0.05 past
+/// that bore's ends (the lug faces, the boss top and base), not onto the keep-out's wall in the
+/// part beside a lug or above a boss.
+#[test]
+fn ge_load_selectors_end_at_the_lug_faces_and_the_boss_tops() {
+    use medialcad_fem::select::Selector;
+    let model = medialcad_fem::model::load_model(&repo().join("fe_models/ge_bracket.toml")).expect("model");
+    let (rings, _) = checked_surface(&read_tri_mesh(repo().join("tests/data/ge_bracket/jetEngineSolidDomainFine.stl")).expect("rings"), &RepairOptions::default()).expect("closed");
+    let holes: Vec<_> = boundary_regions(&rings).into_iter().filter(|r| matches!(r.surface, Surface::Cylindrical { outward, .. } if outward < 0.0)).collect();
+    assert_eq!(model.selectors.len(), 6);
+    for (name, selector) in &model.selectors {
+        let Selector::Cylinder { point, axis, length: Some([from, to]), .. } = selector else { panic!("{name}: a cylinder with a length range") };
+        let (p, a) = (DVec3::from_array(*point), DVec3::from_array(*axis).normalize());
+        let selected = |m: &TriMesh| (0..m.triangles.len()).filter(|&f| m.corners(f).iter().all(|&c| selector.contains(c))).count();
+        let on: Vec<_> = holes.iter().filter(|r| selected(&r.mesh) > 0).collect();
+        assert_eq!(on.len(), 1, "{name}: on {:?}", on.iter().map(|r| &r.name).collect::<Vec<_>>());
+        let bore = &on[0].mesh;
+        assert!(selected(bore) == bore.triangles.len() && selected(&rings) == bore.triangles.len(), "{name}: {} of the bore's {} facets, {} of the rings'", selected(bore), bore.triangles.len(), selected(&rings));
+        let s: Vec<f64> = bore.positions.iter().map(|&q| (q - p).dot(a)).collect();
+        let (lo, hi) = (s.iter().copied().fold(f64::INFINITY, f64::min), s.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        assert!(*from <= lo && hi <= *to && lo - from <= 0.05 && to - hi <= 0.05, "{name}: [{from}, {to}] against the bore's {lo} .. {hi}");
+    }
+}
