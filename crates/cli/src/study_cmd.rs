@@ -21,6 +21,8 @@ pub struct StudyArgs {
 pub fn run(args: &StudyArgs, bars: &Bars) -> Result<String> {
     let study = load_study(&args.study)?;
     let report = run_study(&study, &args.reports, bars)?;
+    // The report's warnings (also in table.md).
+    report.keep_outs.iter().filter_map(|k| k.warning()).for_each(|w| eprintln!("warning: {w}"));
     let ratios: Vec<String> = report
         .rows
         .iter()

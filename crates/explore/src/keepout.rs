@@ -7,7 +7,10 @@
 //! of a clevis). A keep-out
 //! is a cylinder over its bores' axial extent and one bore radius beyond each end, a little wider
 //! than the bores so that its faces lie clear of theirs. The keep-outs are cut from every part
-//! before FE and lie outside the design space for containment.
+//! before FE and lie outside the design space for containment; a given body other than the bores'
+//! own that a keep-out overlaps (a base plate under a boss, a bushing in a lug) is subtracted from
+//! its cutter, so that keep-outs cut only the part and the design space. Hole cylinders that are
+//! no keep-outs (blind holes, counterbores, bores a given body fills) are listed with the reason.
 
 use std::f64::consts::{PI, TAU};
 
@@ -18,7 +21,9 @@ use serde::Serialize;
 
 use crate::boundary::{boundary_regions, radial, Region, Surface};
 use crate::kept::RegionCoverage;
-use crate::nondesign::cylinder_mesh;
+use crate::nondesign::{cylinder_mesh, NonDesign};
+use crate::union::difference;
+use crate::ExploreError;
 
 /// Facets around a keep-out cylinder.
 pub const SEGMENTS: usize = 64;
@@ -50,21 +55,68 @@ pub struct KeepOut {
     pub radius: f64,
     /// Its bores, as "body region".
     pub bores: Vec<String>,
+    /// The other given bodies it overlaps, subtracted from its cutter ([`KeepOuts::cutters`]):
+    /// a keep-out cuts only the part and the design space.
+    pub spared: Vec<String>,
     /// The volume it removes from the design space (set by [`crate::nondesign::non_design`]).
     pub space_volume: f64,
+    /// `space_volume` as a fraction of the design space's volume (set with it).
+    pub space_fraction: f64,
 }
+
+/// A keep-out that removes more than this fraction of the design-space volume is a warning.
+pub const LARGE_KEEP_OUT: f64 = 0.05;
 
 impl KeepOut {
     /// The keep-out as a closed, outward prism of [`SEGMENTS`] facets.
     pub fn mesh(&self) -> TriMesh {
         cylinder_mesh(self.start + 0.5 * self.length * self.axis, self.axis, self.radius, self.length, SEGMENTS)
     }
+
+    /// The warning when it removes more than [`LARGE_KEEP_OUT`] of the design space.
+    pub fn warning(&self) -> Option<String> {
+        (self.space_fraction > LARGE_KEEP_OUT).then(|| {
+            format!(
+                "{} ({}) removes {:.1} % of the design-space volume (above {:.0} %): is it a bolt or pin bore?",
+                self.name,
+                self.bores.join(", "),
+                100.0 * self.space_fraction,
+                100.0 * LARGE_KEEP_OUT
+            )
+        })
+    }
 }
 
-/// One bore: its axis line, fitted and largest vertex radius, and axial extent along `axis`
-/// from `point`.
+/// A hole cylinder of a given body (a hole-type cylindrical region that goes all the way round)
+/// that is no keep-out, with the reason.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeftOutBore {
+    /// "body region".
+    pub bore: String,
+    /// Its fitted radius.
+    pub radius: f64,
+    /// Why it is no keep-out: closed beyond an end (a blind hole), narrower beyond an end (a
+    /// counterbore's step), or filled by another given body.
+    pub reason: String,
+}
+
+/// The keep-outs of the given bodies ([`keep_outs`]), their cutters and the hole cylinders left out.
+#[derive(Debug, Clone, Default)]
+pub struct KeepOuts {
+    /// The keep-outs, `keep_out_N` in the order of the bodies and their regions.
+    pub keep_outs: Vec<KeepOut>,
+    /// Each keep-out's cylinder less the other given bodies it overlaps ([`KeepOut::spared`]), named.
+    pub cutters: Vec<(String, TriMesh)>,
+    /// The hole cylinders that are no keep-outs, in the order of the bodies and their regions.
+    pub left_out: Vec<LeftOutBore>,
+}
+
+/// One bore: its body (index), its axis line, fitted and largest vertex radius, and axial extent
+/// along `axis` from `point`.
+#[derive(Clone)]
 struct Bore {
     name: String,
+    body: usize,
     point: DVec3,
     axis: DVec3,
     radius: f64,
@@ -83,18 +135,30 @@ fn coaxial(p: DVec3, a: DVec3, q: DVec3, b: DVec3, tolerance: f64) -> bool {
     a.dot(b).abs() >= AXIS_ANGLE_DEG.to_radians().cos() && radial(p, q, b).length() <= tolerance && radial(q, p, a).length() <= tolerance
 }
 
+/// A given body overlapping a keep-out by less than this fraction of the keep-out's volume only
+/// touches it (Boolean round-off) and is not spared.
+const OVERLAP: f64 = 1e-6;
+
 /// The keep-outs of the through bores of `bodies` (closed, outward), coaxial bores with one radius
-/// at most [`MAX_COAXIAL_GAP`] diameters apart merged, and the bores left out because another
-/// given body fills them (a pin or a bushing in a lug), as notes.
-pub fn keep_outs(bodies: &[(String, TriMesh)]) -> (Vec<KeepOut>, Vec<String>) {
+/// at most [`MAX_COAXIAL_GAP`] diameters apart merged, each cutter less the other given bodies it
+/// overlaps; and the hole cylinders left out (filled by another given body, closed or narrower
+/// beyond an end), in the order of the bodies and their regions.
+pub fn keep_outs(bodies: &[(String, TriMesh)]) -> Result<KeepOuts, ExploreError> {
     let trees: Vec<TriangleBvh> = bodies.iter().map(|(_, m)| TriangleBvh::new(m)).collect();
     let mut groups: Vec<Bore> = Vec::new();
-    let mut names: Vec<Vec<String>> = Vec::new();
-    let mut filled = Vec::new();
+    let mut members: Vec<Vec<Bore>> = Vec::new();
+    let mut left_out = Vec::new();
     for (i, (body, mesh)) in bodies.iter().enumerate() {
-        for bore in boundary_regions(mesh).iter().filter_map(|r| through_bore(body, &trees[i], r)) {
+        for hole in boundary_regions(mesh).iter().filter_map(|r| hole(body, i, &trees[i], r)) {
+            let bore = match hole {
+                Ok(bore) => bore,
+                Err(closed) => {
+                    left_out.push(closed);
+                    continue;
+                }
+            };
             if let Some(j) = filler(&bore, i, &trees) {
-                filled.push(format!("{}: filled by the given body {}, not a keep-out", bore.name, bodies[j].0));
+                left_out.push(LeftOutBore { bore: bore.name, radius: bore.radius, reason: format!("filled by the given body {}", bodies[j].0) });
                 continue;
             }
             let same = |g: &Bore| {
@@ -111,34 +175,55 @@ pub fn keep_outs(bodies: &[(String, TriMesh)]) -> (Vec<KeepOut>, Vec<String>) {
                     g.to = g.to.max(to);
                     g.radius = g.radius.max(bore.radius);
                     g.reach = g.reach.max(bore.reach);
-                    names[i].push(bore.name);
+                    members[i].push(bore);
                 }
                 None => {
-                    names.push(vec![bore.name.clone()]);
-                    groups.push(bore);
+                    groups.push(bore.clone());
+                    members.push(vec![bore]);
                 }
             }
         }
     }
-    let keep_outs = groups
-        .into_iter()
-        .zip(names)
-        .enumerate()
-        .map(|(i, (g, bores))| {
-            let (from, to) = (g.from - g.radius, g.to + g.radius);
-            KeepOut {
-                name: format!("keep_out_{}", i + 1),
-                start: g.point + from * g.axis,
-                axis: g.axis,
-                length: to - from,
-                bore_radius: g.radius,
-                radius: g.reach * (1.0 + CLEARANCE) / (PI / SEGMENTS as f64).cos(),
-                bores,
-                space_volume: 0.0,
-            }
-        })
-        .collect();
-    (keep_outs, filled)
+    let mut result = KeepOuts { left_out, ..Default::default() };
+    for (i, (g, bores)) in groups.into_iter().zip(members).enumerate() {
+        let (from, to) = (g.from - g.radius, g.to + g.radius);
+        let mut keep_out = KeepOut {
+            name: format!("keep_out_{}", i + 1),
+            start: g.point + from * g.axis,
+            axis: g.axis,
+            length: to - from,
+            bore_radius: g.radius,
+            radius: g.reach * (1.0 + CLEARANCE) / (PI / SEGMENTS as f64).cos(),
+            bores: bores.iter().map(|b| b.name.clone()).collect(),
+            spared: Vec::new(),
+            space_volume: 0.0,
+            space_fraction: 0.0,
+        };
+        let cutter = spare_others(&mut keep_out, bodies, &bores)?;
+        result.cutters.push((keep_out.name.clone(), cutter));
+        result.keep_outs.push(keep_out);
+    }
+    Ok(result)
+}
+
+/// The keep-out's cylinder less the given bodies other than its bores' own that it overlaps by
+/// more than [`OVERLAP`] of its volume (named in [`KeepOut::spared`]).
+fn spare_others(keep_out: &mut KeepOut, bodies: &[(String, TriMesh)], bores: &[Bore]) -> Result<TriMesh, ExploreError> {
+    let mut cutter = keep_out.mesh();
+    let volume = cutter.signed_volume();
+    let (lo, hi) = cutter.bbox().unwrap_or_default();
+    for (j, (name, body)) in bodies.iter().enumerate() {
+        let near = body.bbox().is_some_and(|(blo, bhi)| blo.cmple(hi).all() && lo.cmple(bhi).all());
+        if !near || bores.iter().any(|b| b.body == j) {
+            continue;
+        }
+        let less = difference(&[(keep_out.name.as_str(), &cutter), (name.as_str(), body)])?;
+        if cutter.signed_volume() - less.signed_volume() > OVERLAP * volume {
+            keep_out.spared.push(name.clone());
+            cutter = less;
+        }
+    }
+    Ok(cutter)
 }
 
 impl Bore {
@@ -167,11 +252,12 @@ fn filler(bore: &Bore, own: usize, trees: &[TriangleBvh]) -> Option<usize> {
     (0..trees.len()).filter(|&j| j != own).find(|&j| samples.iter().all(|&p| trees[j].winding_number(p) >= 0.5))
 }
 
-/// The region as a through bore of the body `tree`: a hole-type cylinder whose facets go all the
-/// way round the axis, with the body's outside along the bore's continuation for one radius
-/// beyond each end (on the axis and at 0.9 of the radius), so that a blind hole or a counterbore
-/// step is not cut through.
-fn through_bore(body: &str, tree: &TriangleBvh, region: &Region) -> Option<Bore> {
+/// The region as a hole of the body `i` (`tree`): none unless it is a hole-type cylinder whose
+/// facets go all the way round the axis; a through bore when the body's outside continues along
+/// the bore for one radius beyond each end (on the axis and at 0.9 of the radius), else left out:
+/// the axis blocked beyond an end is a blind hole, only the ring at 0.9 of the radius a narrower
+/// hole beyond a step (a counterbore), neither of which is cut through.
+fn hole(body: &str, i: usize, tree: &TriangleBvh, region: &Region) -> Option<Result<Bore, LeftOutBore>> {
     let Surface::Cylindrical { point, axis, radius, outward } = region.surface else { return None };
     if outward > 0.0 {
         return None;
@@ -196,11 +282,28 @@ fn through_bore(body: &str, tree: &TriangleBvh, region: &Region) -> Option<Bore>
     let from = along.iter().copied().fold(f64::INFINITY, f64::min);
     let to = along.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let reach = mesh.positions.iter().map(|&p| radial(p, point, axis).length()).fold(0.0, f64::max);
-    let open = |end: f64, sense: f64| {
-        let offsets = [DVec3::ZERO, e1, e2, -e1, -e2].map(|d| 0.9 * radius * d);
-        (1..=4).all(|k| offsets.iter().all(|&d| tree.winding_number(point + (end + sense * radius * k as f64 / 4.0) * axis + d) < 0.5))
+    let name = format!("{body} {}", region.name);
+    let inside = |p: DVec3| tree.winding_number(p) >= 0.5;
+    // The first sample beyond the end that the body blocks: the distance and whether the axis is.
+    let closed = |end: f64, sense: f64| {
+        let ring = [e1, e2, -e1, -e2].map(|d| 0.9 * radius * d);
+        (1..=4).map(|k| radius * k as f64 / 4.0).find_map(|d| {
+            let c = point + (end + sense * d) * axis;
+            if inside(c) {
+                Some((c, d, true))
+            } else {
+                ring.iter().any(|&o| inside(c + o)).then_some((c, d, false))
+            }
+        })
     };
-    (open(from, -1.0) && open(to, 1.0)).then(|| Bore { name: format!("{body} {}", region.name), point, axis, radius, reach, from, to })
+    let reason = |(c, d, on_axis): (DVec3, f64, bool)| match on_axis {
+        true => format!("blind: the body closes it {d:.3} beyond its end, on the axis at ({:.3}, {:.3}, {:.3})", c.x, c.y, c.z),
+        false => format!("narrower beyond its end: a step {d:.3} beyond it (a counterbore or stepped hole) about ({:.3}, {:.3}, {:.3})", c.x, c.y, c.z),
+    };
+    Some(match closed(from, -1.0).or_else(|| closed(to, 1.0)) {
+        Some(blocked) => Err(LeftOutBore { bore: name, radius, reason: reason(blocked) }),
+        None => Ok(Bore { name, body: i, point, axis, radius, reach, from, to }),
+    })
 }
 
 /// A kept planar region belongs to a keep-out's boss or lugs when its centroid lies within this
@@ -230,34 +333,42 @@ pub fn regions_at<'a>(keep_out: &KeepOut, regions: &'a [RegionCoverage]) -> Vec<
         .collect()
 }
 
-/// The keep-outs as a Markdown table for `table.md`, each with its bores (one, a boss's; several
-/// coaxial ones, lugs on one pin), the kept design-space regions at it ([`regions_at`]) and the
-/// design-space volume it removes.
-pub fn keep_out_markdown(keep_outs: &[KeepOut], regions: &[RegionCoverage]) -> String {
-    if keep_outs.is_empty() {
-        return String::new();
+/// The keep-outs of `nd` as a Markdown table for `table.md`, each with its bores (one, a boss's;
+/// several coaxial ones, lugs on one pin), the kept design-space regions at it ([`regions_at`]),
+/// the given bodies it spares and the design-space volume it removes; a warning for each that
+/// removes more than [`LARGE_KEEP_OUT`] of it; and the hole cylinders left out with the reason.
+pub fn keep_out_markdown(nd: &NonDesign) -> String {
+    let mut md = String::new();
+    if !nd.keep_outs.is_empty() {
+        md.push_str("\nKeep-out volumes (the through bores of the given non-design bodies that no other given body fills; `[non_design] keep_outs = \"none\"` turns them off), found automatically with the kept design-space regions at them: cut from every part before FE, and outside the design space for containment and the clip; the other given bodies a keep-out overlaps are spared (not cut):\n\n");
+        md.push_str("| keep-out | feature | bores | bore radius | cut radius | kept design-space regions at it | given bodies spared | axis | from | length | design-space volume removed |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     }
-    let mut md = String::from("\nKeep-out volumes (the through bores of the given non-design bodies that no other given body fills; `[non_design] keep_outs = \"none\"` turns them off), found automatically with the kept design-space regions at them: cut from every part before FE, and outside the design space for containment and the clip:\n\n");
-    md.push_str("| keep-out | feature | bores | bore radius | cut radius | kept design-space regions at it | axis | from | length | design-space volume removed |\n|---|---|---|---|---|---|---|---|---|---|\n");
-    for k in keep_outs {
+    let list = |names: Vec<&str>| if names.is_empty() { "none".to_string() } else { names.join(", ") };
+    for k in &nd.keep_outs {
         let v = |p: DVec3| format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z);
         let feature = match k.bores.len() {
             1 => "1 bore".to_string(),
             n => format!("{n} coaxial bores"),
         };
-        let at: Vec<&str> = regions_at(k, regions).iter().map(|c| c.name.as_str()).collect();
         md.push_str(&format!(
-            "| {} | {feature} | {} | {:.4} | {:.4} | {} | {} | {} | {:.3} | {:.4e} |\n",
+            "| {} | {feature} | {} | {:.4} | {:.4} | {} | {} | {} | {} | {:.3} | {:.4e} ({:.2} %) |\n",
             k.name,
             k.bores.join(", "),
             k.bore_radius,
             k.radius,
-            if at.is_empty() { "none".to_string() } else { at.join(", ") },
+            list(regions_at(k, &nd.regions).iter().map(|c| c.name.as_str()).collect()),
+            list(k.spared.iter().map(String::as_str).collect()),
             v(k.axis),
             v(k.start),
             k.length,
-            k.space_volume
+            k.space_volume,
+            100.0 * k.space_fraction
         ));
+    }
+    nd.keep_outs.iter().filter_map(KeepOut::warning).for_each(|w| md.push_str(&format!("\n**warning: {w}**\n")));
+    if !nd.left_out.is_empty() {
+        md.push_str("\nHole cylinders of the given bodies that are no keep-outs (the part may fill them):\n\n| bore | radius | reason |\n|---|---|---|\n");
+        nd.left_out.iter().for_each(|b| md.push_str(&format!("| {} | {:.4} | {} |\n", b.bore, b.radius, b.reason)));
     }
     md
 }

@@ -13,7 +13,7 @@ use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
 use serde::Deserialize;
 
-use crate::keepout::KeepOut;
+use crate::keepout::{KeepOut, KeepOuts, LeftOutBore};
 use crate::union::Trim;
 use crate::ExploreError;
 
@@ -241,9 +241,9 @@ pub struct NonDesign {
     pub given: usize,
     /// The keep-outs ([`crate::keepout::keep_outs`]).
     pub keep_outs: Vec<KeepOut>,
-    /// The through bores another given body fills (no keep-outs), as notes.
-    pub filled: Vec<String>,
-    /// The keep-outs' cylinders, named.
+    /// The hole cylinders of the given bodies that are no keep-outs, with the reason.
+    pub left_out: Vec<LeftOutBore>,
+    /// The keep-outs' cutters (their cylinders less the other given bodies they overlap), named.
     pub cutters: Vec<(String, TriMesh)>,
     /// The design space less the keep-outs: what containment is measured against and the
     /// regions are identified on.
@@ -274,11 +274,10 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
     let (original, space_volume) = (space, space.signed_volume());
     let mut bodies = given_bodies(spec)?;
     let given = bodies.len();
-    let (mut keep_outs, filled) = match spec.keep_outs {
-        KeepOutMode::Auto => crate::keepout::keep_outs(&bodies),
-        KeepOutMode::None => (Vec::new(), Vec::new()),
+    let KeepOuts { mut keep_outs, cutters, left_out } = match spec.keep_outs {
+        KeepOutMode::Auto => crate::keepout::keep_outs(&bodies)?,
+        KeepOutMode::None => KeepOuts::default(),
     };
-    let cutters: Vec<(String, TriMesh)> = keep_outs.iter().map(|k| (k.name.clone(), k.mesh())).collect();
     let space = match cutters.is_empty() {
         true => space.clone(),
         false => {
@@ -292,6 +291,7 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
             1 => removed,
             _ => space_volume - crate::union::difference(&[("design space", original), (name.as_str(), cutter)])?.signed_volume(),
         };
+        k.space_fraction = k.space_volume / space_volume;
     }
     let mut regions = Vec::new();
     if spec.auto.enabled {
@@ -323,7 +323,7 @@ pub fn non_design(spec: &NonDesignSpec, space: &TriMesh, proposal: &TriMesh, ele
         regions = coverage;
     }
     let clip = crate::boundary::flatten_planes(&space);
-    Ok(NonDesign { regions, bodies, given, keep_outs, filled, cutters, space, clip })
+    Ok(NonDesign { regions, bodies, given, keep_outs, left_out, cutters, space, clip })
 }
 
 /// The Markdown list of the kept regions and given bodies (for `table.md`).
@@ -350,9 +350,6 @@ pub fn non_design_markdown(nd: &NonDesign) -> String {
             },
             r.body_volume
         ));
-    }
-    for note in &nd.filled {
-        md.push_str(&format!("\nBore {note}.\n"));
     }
     md
 }

@@ -61,6 +61,8 @@ pub struct StudyReport {
     pub non_design: Vec<RegionCoverage>,
     /// The keep-outs cut from every part ([`crate::keepout`]).
     pub keep_outs: Vec<crate::keepout::KeepOut>,
+    /// The hole cylinders of the given bodies that are no keep-outs, with the reason.
+    pub left_out_bores: Vec<crate::keepout::LeftOutBore>,
     /// How the proposal and the reconstruction were made one solid each for FE.
     pub solids: Vec<(String, crate::union::UnionReport)>,
     pub time_s: f64,
@@ -193,7 +195,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     write_table_csv(&dir.join("table.csv"), &all)?;
     let mut solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
     solids.extend(extras.iter().flat_map(|e| e.solids.clone()));
-    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd.keep_outs, &nd.regions);
+    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd);
     markdown.push_str("\nSolids for FE (manifold-rust Booleans):\n\n");
     solids.iter().for_each(|(name, r)| markdown.push_str(&r.markdown(name)));
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
@@ -206,7 +208,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, solids, time_s: start.elapsed().as_secs_f64() };
+    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, left_out_bores: nd.left_out, solids, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
 }

@@ -330,7 +330,8 @@ fn a_bore_through_a_given_ring_stays_empty() {
 
 /// Two lugs on one axis (bores of radius 4, x 0 to 3 and 7 to 10) give one keep-out through both
 /// and the gap, one radius beyond the outer faces (x -4 to 14); a cup's blind hole and a block's
-/// quarter-round notch give none.
+/// quarter-round notch give none, the blind hole is listed as left out (closed on its axis 1 below
+/// its bottom end z = 4, the first sample) and the notch (no hole) is not.
 #[test]
 fn bores_on_one_line_are_one_keep_out_and_a_blind_hole_none() {
     let lug_a = ring(DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48);
@@ -343,8 +344,10 @@ fn bores_on_one_line_are_one_keep_out_and_a_blind_hole_none() {
     let notch = difference(&[("block", &box_mesh(corner, corner + DVec3::splat(10.0))), ("round", &cylinder_mesh(corner + DVec3::new(10.0, 10.0, 5.0), DVec3::Z, 3.0, 12.0, 48))]).expect("notch");
     assert!(boundary_regions(&notch).iter().any(|r| matches!(r.surface, Surface::Cylindrical { outward, .. } if outward < 0.0)), "the notch is a hole-type cylinder");
     let bodies = vec![("lug_a".to_string(), lug_a), ("cup".to_string(), cup), ("notch".to_string(), notch), ("lug_b".to_string(), lug_b)];
-    let (k, filled) = keep_outs(&bodies);
-    assert!(filled.is_empty(), "{filled:?}");
+    let found = keep_outs(&bodies).expect("keep-outs");
+    let (k, left_out) = (&found.keep_outs, &found.left_out);
+    assert!(left_out.len() == 1 && left_out[0].bore.starts_with("cup cylinder_") && (left_out[0].radius - 4.0).abs() < 1e-6, "{left_out:?}");
+    assert!(left_out[0].reason.starts_with("blind: the body closes it 1.000 beyond its end"), "{left_out:?}");
     assert_eq!(k.len(), 1, "{k:?}");
     let ends = [k[0].start.x, (k[0].start + k[0].length * k[0].axis).x];
     assert!((ends[0].min(ends[1]) + 4.0).abs() < 1e-9 && (ends[0].max(ends[1]) - 14.0).abs() < 1e-9, "{:?}", k[0]);
@@ -365,8 +368,10 @@ fn ge_bracket_keep_outs_are_the_pin_and_the_bolts_with_their_bosses_and_lugs() {
     let (proposal, _) = checked_surface(&read_tri_mesh(repo().join("studies/data/ge_bracket_proposal.stl")).expect("proposal"), &RepairOptions::default()).expect("closed");
     let rings = BodySpec { name: "rings".into(), file: Some(repo().join("tests/data/ge_bracket/jetEngineSolidDomainFine.stl")), cuboid: None, cylinder: None };
     let nd = non_design(&NonDesignSpec { bodies: vec![rings], ..Default::default() }, &space, &proposal, 3.0).expect("non-design");
-    eprintln!("{}", medialcad_explore::keepout::keep_out_markdown(&nd.keep_outs, &nd.regions));
+    eprintln!("{}", medialcad_explore::keepout::keep_out_markdown(&nd));
     assert_eq!(nd.keep_outs.len(), 5, "{:?}", nd.keep_outs);
+    assert!(nd.keep_outs.iter().all(|k| k.spared.is_empty()), "one given body: nothing to spare");
+    assert!(nd.left_out.is_empty(), "the rings have through bores only: {:?}", nd.left_out);
     let (p, a) = (DVec3::new(66.468, 44.725, -80.80), DVec3::new(0.9923, 0.0, -0.1238).normalize());
     let pin = nd.keep_outs.iter().find(|k| k.axis.cross(a).length() < 1e-3).expect("the pin");
     let along = |s: f64| (pin.start + s * pin.axis - p).dot(a);
@@ -409,9 +414,10 @@ fn keep_outs_none_cuts_nothing() {
 fn a_bore_filled_by_a_given_pin_is_no_keep_out() {
     let centre = DVec3::new(20.0, 20.0, 5.0);
     let bodies = vec![("ring".to_string(), ring(centre, DVec3::Z, 7.0, 4.0, 10.0, 48)), ("pin".to_string(), cylinder_mesh(centre, DVec3::Z, 3.95, 14.0, 48))];
-    let (k, filled) = keep_outs(&bodies);
-    assert!(k.is_empty(), "{k:?}");
-    assert!(filled.len() == 1 && filled[0].starts_with("ring cylinder_") && filled[0].contains("given body pin"), "{filled:?}");
+    let found = keep_outs(&bodies).expect("keep-outs");
+    assert!(found.keep_outs.is_empty(), "{:?}", found.keep_outs);
+    let filled = &found.left_out;
+    assert!(filled.len() == 1 && filled[0].bore.starts_with("ring cylinder_") && filled[0].reason == "filled by the given body pin", "{filled:?}");
 }
 
 /// Two lugs as in [`bores_on_one_line_are_one_keep_out_and_a_blind_hole_none`], the second tilted
@@ -423,7 +429,7 @@ fn coaxial_lugs_far_from_the_origin_are_one_keep_out() {
     let t = 1000.0 * DVec3::new(0.3, 0.8, 0.52).normalize();
     let tilted = DVec3::new(0.5f64.to_radians().cos(), 0.5f64.to_radians().sin(), 0.0);
     let bodies = vec![("lug_a".to_string(), ring(t + DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48)), ("lug_b".to_string(), ring(t + DVec3::new(8.5, 0.0, 0.0), tilted, 7.0, 4.0, 3.0, 48))];
-    let (k, _) = keep_outs(&bodies);
+    let k = keep_outs(&bodies).expect("keep-outs").keep_outs;
     assert_eq!(k.len(), 1, "{k:?}");
     let ends = [(k[0].start - t).x, (k[0].start + k[0].length * k[0].axis - t).x];
     assert!((ends[0].min(ends[1]) + 4.0).abs() < 0.1 && (ends[0].max(ends[1]) - 14.0).abs() < 0.1, "{:?}", k[0]);
@@ -435,9 +441,18 @@ fn coaxial_lugs_far_from_the_origin_are_one_keep_out() {
 fn coaxial_bores_far_apart_are_two_keep_outs() {
     for (gap, n) in [(45.0, 2), (30.0, 1)] {
         let bodies = vec![("boss_a".to_string(), ring(DVec3::new(1.5, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48)), ("boss_b".to_string(), ring(DVec3::new(4.5 + gap, 0.0, 0.0), DVec3::X, 7.0, 4.0, 3.0, 48))];
-        let (k, _) = keep_outs(&bodies);
+        let k = keep_outs(&bodies).expect("keep-outs").keep_outs;
         assert_eq!(k.len(), n, "gap {gap}: {k:?}");
     }
+}
+
+/// A given body from `mesh`, through a binary STL in `target/nondesign-tests/NAME.stl`.
+fn file_body(name: &str, mesh: &TriMesh) -> BodySpec {
+    let dir = repo().join("target/nondesign-tests");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let path = dir.join(format!("{name}.stl"));
+    medialcad_mesh::io::write_stl(&path, mesh, medialcad_mesh::io::StlFormat::Binary).expect("stl");
+    BodySpec { name: name.into(), file: Some(path), cuboid: None, cylinder: None }
 }
 
 /// The GE load selectors (fe_models/ge_bracket.toml) lie on the rings' bore walls
@@ -463,5 +478,98 @@ fn ge_load_selectors_end_at_the_lug_faces_and_the_boss_tops() {
         let s: Vec<f64> = bore.positions.iter().map(|&q| (q - p).dot(a)).collect();
         let (lo, hi) = (s.iter().copied().fold(f64::INFINITY, f64::min), s.iter().copied().fold(f64::NEG_INFINITY, f64::max));
         assert!(*from <= lo && hi <= *to && lo - from <= 0.05 && to - hi <= 0.05, "{name}: [{from}, {to}] against the bore's {lo} .. {hi}");
+    }
+}
+
+/// A boss (a ring, outer radius 7, bore 4, z 0 to 10) standing on a given base (40 x 40, z -6 to
+/// 0) without a hole under it, a plate (z 2 to 8) through the boss: the bore is a keep-out, and
+/// its extension one radius below the bore (z -4 to 0) would drill the base, which is spared: the
+/// cutter is the cylinder from z 0 to 14 (14 A(cut)), the design space (z -6 to 10) loses 10 A(cut),
+/// and the solid for FE (clipped or with the keep-out cut off) keeps the base whole under the bore
+/// and the bore empty; with the keep-out cut off its volume is the base's 9600 and
+/// 5400 + 4 A(7) - 10 A(cut) of the plate and boss.
+#[test]
+fn a_keep_out_spares_the_given_base_under_its_boss() {
+    let (centre, n) = (DVec3::new(20.0, 20.0, 5.0), 48);
+    let base = BodySpec { name: "base".into(), file: None, cuboid: Some(medialcad_explore::nondesign::BoxSpec { min: [0.0, 0.0, -6.0], max: [40.0, 40.0, 0.0] }), cylinder: None };
+    let spec = NonDesignSpec { bodies: vec![file_body("spared_boss", &ring(centre, DVec3::Z, 7.0, 4.0, 10.0, n)), base], ..Default::default() };
+    let space = box_mesh(DVec3::new(0.0, 0.0, -6.0), DVec3::new(40.0, 40.0, 10.0));
+    let plate = box_mesh(DVec3::new(5.0, 5.0, 2.0), DVec3::new(35.0, 35.0, 8.0));
+    let nd = non_design(&spec, &space, &plate, 1.0).expect("non-design");
+    assert_eq!(nd.keep_outs.len(), 1, "{:?}", nd.keep_outs);
+    assert_eq!(nd.keep_outs[0].spared, ["base"]);
+    let a_cut = polygon_area(SEGMENTS, nd.keep_outs[0].radius);
+    let cutter = nd.cutters[0].1.signed_volume();
+    assert!((cutter - 14.0 * a_cut).abs() < 1e-6 * cutter, "cutter {cutter}, {}", 14.0 * a_cut);
+    assert!((nd.space.signed_volume() - (25600.0 - 10.0 * a_cut)).abs() < 1e-3, "space {}", nd.space.signed_volume());
+    let expected = 9600.0 + 5400.0 + 4.0 * polygon_area(n, 7.0) - 10.0 * a_cut;
+    for clip in [false, true] {
+        let fe = part_solid("plate", &plate, &nd.bodies, nd.trim(clip), None).expect("solid");
+        if !clip {
+            let v = fe.solid.signed_volume();
+            assert!((v - expected).abs() < 1e-3, "V {v}, expected {expected}");
+        }
+        let tree = TriangleBvh::new(&fe.solid);
+        for d in [DVec3::ZERO, 3.9 * DVec3::X, -3.9 * DVec3::Y] {
+            for z in [-3.5, -2.0, -0.5] {
+                assert!(tree.contains(DVec3::new(20.0, 20.0, z) + d), "clip {clip}: the base cut at z {z} + {d}");
+            }
+            for z in [0.5, 5.0, 9.5] {
+                assert!(!tree.contains(DVec3::new(20.0, 20.0, z) + d), "clip {clip}: the bore filled at z {z} + {d}");
+            }
+        }
+    }
+}
+
+/// A block (20 x 20 x 10) with a through bore of radius 3 at (10, 10) counterbored to radius 6
+/// from z 6 to 10, and a blind hole of radius 2 at (4, 4) from z 5 up: the small bore is the one
+/// keep-out (z 0 to 6 and one radius beyond, -3 to 9); the counterbore (narrower beyond its step)
+/// and the blind hole (closed beyond its bottom) are left out with the reason, in table.md and
+/// as JSON (study.json's `left_out_bores`).
+#[test]
+fn a_counterbore_and_a_blind_hole_are_listed_and_only_the_through_bore_is_a_keep_out() {
+    let n = 48;
+    let block = difference(&[
+        ("block", &box_mesh(DVec3::ZERO, DVec3::new(20.0, 20.0, 10.0))),
+        ("bore", &cylinder_mesh(DVec3::new(10.0, 10.0, 5.0), DVec3::Z, 3.0, 12.0, n)),
+        ("counterbore", &cylinder_mesh(DVec3::new(10.0, 10.0, 9.0), DVec3::Z, 6.0, 6.0, n)),
+        ("blind", &cylinder_mesh(DVec3::new(4.0, 4.0, 9.0), DVec3::Z, 2.0, 8.0, n)),
+    ])
+    .expect("block");
+    let found = keep_outs(&[("block".to_string(), block)]).expect("keep-outs");
+    assert_eq!(found.keep_outs.len(), 1, "{:?}", found.keep_outs);
+    let k = &found.keep_outs[0];
+    let zs = [k.start.z, (k.start + k.length * k.axis).z];
+    assert!((k.bore_radius - 3.0).abs() < 1e-9 && radial(k.start, DVec3::new(10.0, 10.0, 0.0), DVec3::Z).length() < 1e-9, "{k:?}");
+    assert!((zs[0].min(zs[1]) + 3.0).abs() < 1e-9 && (zs[0].max(zs[1]) - 9.0).abs() < 1e-9, "{k:?}");
+    let reason = |r: f64| found.left_out.iter().find(|b| (b.radius - r).abs() < 1e-9).map(|b| b.reason.as_str()).unwrap_or_else(|| panic!("radius {r}: {:?}", found.left_out));
+    assert_eq!(found.left_out.len(), 2, "{:?}", found.left_out);
+    assert!(reason(6.0).starts_with("narrower beyond its end: a step 1.500 beyond it"), "{}", reason(6.0));
+    assert!(reason(2.0).starts_with("blind: the body closes it 0.500 beyond its end"), "{}", reason(2.0));
+    let nd = medialcad_explore::nondesign::NonDesign { keep_outs: found.keep_outs.clone(), left_out: found.left_out.clone(), ..Default::default() };
+    let md = medialcad_explore::keepout::keep_out_markdown(&nd);
+    for b in &found.left_out {
+        assert!(md.contains(&format!("| {} | {:.4} | {} |", b.bore, b.radius, b.reason)), "{md}");
+    }
+    let json = serde_json::to_value(&found.left_out).expect("json");
+    assert_eq!(json[0]["reason"].as_str(), Some(found.left_out[0].reason.as_str()), "{json}");
+}
+
+/// A keep-out removing more than 5 % of the design space is a warning in table.md: a ring with a
+/// bore of radius 8 through a 40 x 40 x 10 box removes 10 A(cut) = 12.6 % of it; one of radius 4,
+/// 3.1 %, is none.
+#[test]
+fn a_keep_out_over_five_percent_of_the_design_space_is_a_warning() {
+    let space = box_mesh(DVec3::ZERO, DVec3::new(40.0, 40.0, 10.0));
+    let plate = box_mesh(DVec3::new(2.0, 2.0, 2.0), DVec3::new(38.0, 38.0, 8.0));
+    for (bore, warned) in [(4.0, false), (8.0, true)] {
+        let body = file_body(&format!("warning_ring_{bore}"), &ring(DVec3::new(20.0, 20.0, 5.0), DVec3::Z, bore + 3.0, bore, 10.0, 48));
+        let nd = non_design(&NonDesignSpec { bodies: vec![body], ..Default::default() }, &space, &plate, 1.0).expect("non-design");
+        let k = &nd.keep_outs[0];
+        let fraction = 10.0 * polygon_area(SEGMENTS, k.radius) / 16000.0;
+        assert!((k.space_fraction - fraction).abs() < 1e-6, "{} against {fraction}", k.space_fraction);
+        assert_eq!(k.warning().is_some(), warned, "bore {bore}: {:?}", k.warning());
+        let md = medialcad_explore::keepout::keep_out_markdown(&nd);
+        assert_eq!(md.contains(&format!("**warning: {} ", k.name)), warned, "{md}");
     }
 }
