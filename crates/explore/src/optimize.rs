@@ -216,7 +216,7 @@ impl StudyContext<'_> {
         let out = designer.scratch.join("proposal");
         let cases = part_fe(&designer.model, self.proposal_part, designer.element_size, &out, &medialcad_mesh::progress::NoProgress);
         let _ = std::fs::remove_dir_all(&out);
-        Ok(cases?.iter().map(|c| c.k).collect())
+        Ok(cases?.cases.iter().map(|c| c.k).collect())
     }
 
     /// Exports a design (STEP, STL, OBJ and the reproducing edits file into `dir/NAME/`), reruns
@@ -254,7 +254,7 @@ impl StudyContext<'_> {
         let cases = part_fe(&self.study.fe_model, &part.solid, self.element_size, &self.dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
         let contained = containment(&part.union, self.space, CONTAINMENT_SAMPLES);
-        Ok((rows(model, &cases, self.space_volume, &contained, Some(&self.proposal_rows())), part.report))
+        Ok((rows(model, &cases.cases, self.space_volume, &contained, Some(&self.proposal_rows())), part.report))
     }
 }
 

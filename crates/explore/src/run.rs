@@ -11,6 +11,8 @@ use medialcad_cage::CageSize;
 use medialcad_fem::output::CaseResult;
 use medialcad_fem::model::FeModel;
 use medialcad_fem::run::run_fe;
+use medialcad_fem::FemError;
+use medialcad_mesh::contour::contour_solid;
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_cad::write_step_with_bodies;
@@ -25,7 +27,7 @@ use serde::Serialize;
 use crate::containment::{containment, Containment, SpaceShape};
 use crate::kept::RegionCoverage;
 use crate::nondesign::{non_design, non_design_markdown};
-use crate::union::part_solid;
+use crate::union::{largest_body, part_solid};
 use crate::pictures;
 use crate::pipeline::{prepare_surface, reconstruct, write_reconstruction, ReconstructOptions};
 use crate::study::{DesignSpace, LoadedStudy};
@@ -176,7 +178,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
         write_step_with_bodies(dir.join("reconstruction/model.step"), &result.solid.control, &nd.bodies, &options.step)?;
     }
     progress.end();
-    let fe = |name: &str, mesh: &TriMesh| -> Result<Vec<CaseResult>, ExploreError> {
+    let fe = |name: &str, mesh: &TriMesh| -> Result<PartFe, ExploreError> {
         part_fe(&study.fe_model, mesh, element_size, &dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))
     };
@@ -184,8 +186,9 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let proposal_containment = containment(&proposal_solid.union, &space, CONTAINMENT_SAMPLES);
     let reconstruction_containment = containment(&reconstruction_solid.union, &space, CONTAINMENT_SAMPLES);
     progress.end();
-    let proposal = rows("proposal", &fe("proposal", proposal_part)?, space_volume, &proposal_containment, None);
-    let reconstruction = rows("reconstruction", &fe("reconstruction", reconstruction_part)?, space_volume, &reconstruction_containment, Some(&proposal));
+    let (proposal_fe, reconstruction_fe) = (fe("proposal", proposal_part)?, fe("reconstruction", reconstruction_part)?);
+    let proposal = rows("proposal", &proposal_fe.cases, space_volume, &proposal_containment, None);
+    let reconstruction = rows("reconstruction", &reconstruction_fe.cases, space_volume, &reconstruction_containment, Some(&proposal));
     let mut all: Vec<TableRow> = proposal.into_iter().chain(reconstruction).collect();
     let context = crate::optimize::StudyContext { study, dir: &dir, space: &space, space_volume, surface: &surface, proposal_part, bodies: &nd.bodies, left_out: &left_out, trim, reconstruction: &result, options: &options, element_size, rows: &all };
     let extras = crate::optimize::study_extras(&context, progress)?;
@@ -196,6 +199,10 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     let mut solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
     solids.extend(extras.iter().flat_map(|e| e.solids.clone()));
     let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd);
+    markdown.push_str("\nFE surfaces (remeshed at the element size):\n\n");
+    for (name, run) in [("proposal", &proposal_fe), ("reconstruction", &reconstruction_fe)] {
+        let _ = writeln!(markdown, "- {name}: {}", run.surface.trim_end().replace('\n', "; "));
+    }
     markdown.push_str("\nSolids for FE (manifold-rust Booleans):\n\n");
     solids.iter().for_each(|(name, r)| markdown.push_str(&r.markdown(name)));
     extras.iter().for_each(|e| markdown.push_str(&e.markdown));
@@ -218,14 +225,54 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
 /// of crossings at any edge length) by [`RemeshOptions::for_tet_mesh`], curvature-adapted and
 /// volume-keeping, so that rounded rims keep their volume (the cantilever reconstruction lost
 /// 10.8 % at 1.5 mm uniformly, 0.9 % so) at about the uniform surface's tet count; then
-/// tet-meshed and solved; the results per load case, written into `out_dir`. A surface TetGen
-/// cannot mesh is an error naming the cause. The remesh's volume record goes to
-/// `out_dir/remesh.txt`.
-pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<Vec<CaseResult>, ExploreError> {
-    let remeshed = isotropic_remesh(mesh, &RemeshOptions::for_tet_mesh(element_size))?;
-    let cases = run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress)?.cases;
-    write_text(&out_dir.join("remesh.txt"), &format!("FE surface {}\n", remeshed.volume))?;
-    Ok(cases)
+/// tet-meshed and solved; the results per load case, written into `out_dir`. A remeshed
+/// surface that TetGen or its input check refuses (the remesher leaves the input as it is
+/// around crossings it cannot avoid, such as a Boolean's slivers and pinches) is rebuilt by
+/// [`contour_solid`] at [`CONTOUR_SPACING`] of the element size, reduced to its largest piece
+/// and remeshed again; a surface TetGen still cannot mesh is an error naming the cause. How the
+/// surface was made, with its volumes, goes to `out_dir/remesh.txt` and [`PartFe::surface`].
+pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<PartFe, ExploreError> {
+    let options = RemeshOptions::for_tet_mesh(element_size);
+    let remeshed = isotropic_remesh(mesh, &options)?;
+    let mut surface = format!("FE surface {}\n", remeshed.volume);
+    let report = match run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress) {
+        Ok(report) => report,
+        Err(FemError::Meshing(why)) => {
+            let h = CONTOUR_SPACING * element_size;
+            let body = largest_body(&contour_solid(mesh, h, MAX_CONTOUR_POINTS)?);
+            let part_volume = mesh.signed_volume();
+            let volume = body.solid.signed_volume();
+            let remeshed = isotropic_remesh(&body.solid, &options)?;
+            let _ = write!(
+                surface,
+                "not used (tet meshing failed: {why}); rebuilt from the part's signed distance on a lattice of spacing {h}: volume {volume:.6e} ({:+.2} % of the part's {part_volume:.6e})",
+                100.0 * (volume / part_volume - 1.0),
+            );
+            if !body.dropped.is_empty() || !body.filled.is_empty() {
+                let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
+            }
+            let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
+            run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress)?
+        }
+        Err(e) => return Err(e.into()),
+    };
+    write_text(&out_dir.join("remesh.txt"), &surface)?;
+    Ok(PartFe { cases: report.cases, surface })
+}
+
+/// Lattice spacing of a contoured FE surface, as a fraction of the element size: the rounding of
+/// edges (about the spacing) stays well inside an element.
+const CONTOUR_SPACING: f64 = 0.25;
+
+/// Most lattice points of a contoured FE surface (about 1 GB of lattice data).
+const MAX_CONTOUR_POINTS: usize = 60_000_000;
+
+/// Results of [`part_fe`].
+pub(crate) struct PartFe {
+    /// One result per load case, in model order.
+    pub cases: Vec<CaseResult>,
+    /// How the FE surface was made, with its volumes (the text of `remesh.txt`).
+    pub surface: String,
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.
@@ -316,4 +363,56 @@ fn index_html(study: &LoadedStudy, markdown: &str, figures: &[(String, PathBuf)]
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use medialcad_mesh::primitives::box_mesh;
+    use medialcad_mesh::progress::NoProgress;
+
+    /// A 20 x 4 x 4 bar with a 2 mm cube touching it along an edge only: the remeshed part is
+    /// two pieces for the FE check, so the FE surface is rebuilt by contouring, and the bar's
+    /// compliance under an end pull matches the 1-D value F^2 L / (E A).
+    #[test]
+    fn a_part_tet_meshing_refuses_is_contoured_and_solved() {
+        let bar = box_mesh(DVec3::ZERO, DVec3::new(20.0, 4.0, 4.0));
+        let cube = box_mesh(DVec3::new(8.0, 4.0, 4.0), DVec3::new(10.0, 6.0, 6.0));
+        let mut part = bar.clone();
+        let offset = part.positions.len() as u32;
+        part.positions.extend(&cube.positions);
+        part.triangles.extend(cube.triangles.iter().map(|t| t.map(|v| v + offset)));
+        let model = FeModel::from_toml(
+            r#"
+element = "tet4"
+[material]
+E = 1000.0
+nu = 0.0
+[mesh]
+target_size = 1.0
+[selectors.wall]
+plane = { point = [0.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0], tolerance = 0.1 }
+[selectors.tip]
+plane = { point = [20.0, 0.0, 0.0], normal = [1.0, 0.0, 0.0], tolerance = 0.1 }
+[[fixture]]
+selector = "wall"
+[[load_case]]
+name = "pull"
+[[load_case.load]]
+type = "force"
+selector = "tip"
+force = [10.0, 0.0, 0.0]
+"#,
+        )
+        .expect("model");
+        let out = std::env::temp_dir().join(format!("medialcad-part-fe-contour-{}", std::process::id()));
+        let run = part_fe(&model, &part, 1.0, &out, &NoProgress).expect("FE of the contoured part");
+        let _ = std::fs::remove_dir_all(&out);
+        assert!(run.surface.contains("not used (tet meshing failed"), "{}", run.surface);
+        let c = run.cases[0].compliance;
+        // With nu = 0 the clamped bar is uniaxial: 10^2 * 20 / (1000 * 16); Tet4 is stiffer, and
+        // the contour rounds the edges by about a quarter of an element.
+        let exact = 100.0 * 20.0 / (1000.0 * 16.0);
+        assert!(c > 0.9 * exact && c < 1.1 * exact, "compliance {c} vs {exact}");
+    }
 }

@@ -568,12 +568,17 @@ pub const CAVITY_FILL: f64 = 1e-3;
 pub const DROPPED_WARNING: f64 = 0.01;
 
 /// The solid for FE made from the pieces of a mesh ([`one_body`]) and what was left out.
-struct OneBody {
-    solid: TriMesh,
+pub(crate) struct OneBody {
+    pub solid: TriMesh,
     /// Volumes of the pieces not joined to the largest, largest first.
-    dropped: Vec<f64>,
+    pub dropped: Vec<f64>,
     /// Volumes of the cavities filled, largest first.
-    filled: Vec<f64>,
+    pub filled: Vec<f64>,
+}
+
+/// [`one_body`] of all the pieces of `mesh`.
+pub(crate) fn largest_body(mesh: &TriMesh) -> OneBody {
+    one_body(mesh, &pieces(mesh))
 }
 
 /// One closed body for FE: the largest piece with its enclosed cavities (pieces of negative

@@ -220,7 +220,7 @@ impl Designer<'_> {
         let fe = start.elapsed().as_secs_f64() - union;
         let contained = containment(&part.union, self.space, self.containment_samples);
         let times = [0.0, union, fe, start.elapsed().as_secs_f64() - union - fe];
-        Ok(Measured { cases: cases?, containment: contained, volume: part.union.signed_volume(), times })
+        Ok(Measured { cases: cases?.cases, containment: contained, volume: part.union.signed_volume(), times })
     }
 
     /// Builds and measures the design `values`.
