@@ -347,8 +347,8 @@ pub fn keep_out_markdown(nd: &NonDesign) -> String {
     for k in &nd.keep_outs {
         let v = |p: DVec3| format!("({:.4}, {:.4}, {:.4})", p.x, p.y, p.z);
         let feature = match k.bores.len() {
-            1 => "1 bore".to_string(),
-            n => format!("{n} coaxial bores"),
+            1 => "boss (1 through bore)".to_string(),
+            n => format!("{n} lugs (coaxial bores)"),
         };
         md.push_str(&format!(
             "| {} | {feature} | {} | {:.4} | {:.4} | {} | {} | {} | {} | {:.3} | {:.4e} ({:.2} %) |\n",
@@ -363,6 +363,19 @@ pub fn keep_out_markdown(nd: &NonDesign) -> String {
             k.length,
             k.space_volume,
             100.0 * k.space_fraction
+        ));
+    }
+    if !nd.keep_outs.is_empty() {
+        let (bosses, lugs): (Vec<&KeepOut>, Vec<&KeepOut>) = nd.keep_outs.iter().partition(|k| k.bores.len() == 1);
+        let names = |ks: &[&KeepOut]| ks.iter().map(|k| k.name.as_str()).collect::<Vec<_>>().join(", ");
+        let count = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+        md.push_str(&format!(
+            "\nMounting features found: {} with one through bore ({}); {} on one axis ({}; {} in all).\n",
+            count(bosses.len(), "boss", "bosses"),
+            names(&bosses),
+            count(lugs.len(), "set of lugs", "sets of lugs"),
+            names(&lugs),
+            count(lugs.iter().map(|k| k.bores.len()).sum(), "lug", "lugs")
         ));
     }
     nd.keep_outs.iter().filter_map(KeepOut::warning).for_each(|w| md.push_str(&format!("\n**warning: {w}**\n")));

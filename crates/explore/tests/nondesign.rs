@@ -368,8 +368,10 @@ fn ge_bracket_keep_outs_are_the_pin_and_the_bolts_with_their_bosses_and_lugs() {
     let (proposal, _) = checked_surface(&read_tri_mesh(repo().join("studies/data/ge_bracket_proposal.stl")).expect("proposal"), &RepairOptions::default()).expect("closed");
     let rings = BodySpec { name: "rings".into(), file: Some(repo().join("tests/data/ge_bracket/jetEngineSolidDomainFine.stl")), cuboid: None, cylinder: None };
     let nd = non_design(&NonDesignSpec { bodies: vec![rings], ..Default::default() }, &space, &proposal, 3.0).expect("non-design");
-    eprintln!("{}", medialcad_explore::keepout::keep_out_markdown(&nd));
+    let markdown = medialcad_explore::keepout::keep_out_markdown(&nd);
+    eprintln!("{markdown}");
     assert_eq!(nd.keep_outs.len(), 5, "{:?}", nd.keep_outs);
+    assert!(markdown.contains("4 bosses with one through bore") && markdown.contains("1 set of lugs on one axis (keep_out_1; 2 lugs in all)"), "{markdown}");
     assert!(nd.keep_outs.iter().all(|k| k.spared.is_empty()), "one given body: nothing to spare");
     assert!(nd.left_out.is_empty(), "the rings have through bores only: {:?}", nd.left_out);
     let (p, a) = (DVec3::new(66.468, 44.725, -80.80), DVec3::new(0.9923, 0.0, -0.1238).normalize());
