@@ -52,15 +52,14 @@ pub fn uncovered_poles(
 ) -> UncoveredPoles {
     let Subcomplex { mesh, tets, .. } = welded;
     let n = poles.len();
-    let mut covered = vec![false; n];
-    for &t in tets.iter() {
-        for &s in &del.tets[t as usize] {
-            if let Some(c) = covered.get_mut(s as usize) {
-                *c = true;
-            }
-        }
+    let mut vertex_of_tet = vec![u32::MAX; del.tets.len()];
+    for (i, &t) in tets.iter().enumerate() {
+        vertex_of_tet[t as usize] = i as u32;
     }
-    let candidates: Vec<usize> = (0..n).filter(|&s| !covered[s] && poles[s].is_some()).collect();
+    // A sample is touched when one of its tetrahedra is a vertex of the surface.
+    let mut covered: Vec<bool> =
+        (0..n).into_par_iter().with_min_len(1024).map(|s| del.incident.neighbours(s).iter().any(|&t| vertex_of_tet[t as usize] != u32::MAX)).collect();
+    let candidates: Vec<usize> = (0..n).into_par_iter().filter(|&s| !covered[s] && poles[s].is_some()).collect();
     if candidates.is_empty() {
         return UncoveredPoles::default();
     }
@@ -77,10 +76,6 @@ pub fn uncovered_poles(
     };
     for (&s, &inside) in candidates.iter().zip(&contained) {
         covered[s] = inside;
-    }
-    let mut vertex_of_tet = vec![u32::MAX; del.tets.len()];
-    for (i, &t) in tets.iter().enumerate() {
-        vertex_of_tet[t as usize] = i as u32;
     }
     let mut vertex_of_sample = vec![u32::MAX; n];
     let mut added = UncoveredPoles::default();

@@ -172,19 +172,24 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         min_edge_length: 2.0 * options.lambda_fraction * mean_edge,
         min_separation_angle: options.min_separation_angle_deg.to_radians(),
     };
-    // The poles and the uncovered samples need only the Voronoi subcomplex's vertices: they are
-    // found while its edges are sorted (on one thread).
+    // The pole mesh needs only the Voronoi vertices: it is built beside the subcomplex's faces;
+    // the poles of uncovered samples, which need its vertices, beside the sort of its edges.
     let ((poles, fallbacks), raw) = stage(progress, &mut stats, "poles and medial surface", || {
-        let cycles = medial_surface::select_faces(points, &del, &vor, &criteria);
-        let mut welded = medial_surface::faces_to_mesh(&del, &vor, &cycles);
-        let ((edges, counts), (pole_mesh, uncovered)) = rayon::join(
-            || welded.face_edges(),
+        let ((cycles, mut welded), (pole_tets, pole_mesh)) = rayon::join(
+            || {
+                let cycles = medial_surface::select_faces(points, &del, &vor, &criteria);
+                let welded = medial_surface::faces_to_mesh(&del, &vor, &cycles);
+                (cycles, welded)
+            },
             || {
                 let pole_tets = poles::inner_poles(points.len(), &del, &vor);
                 let mesh = poles::pole_mesh(points, (&surface.triangles, &surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
-                let uncovered = mesh.as_ref().map(|(p, _)| coverage::uncovered_poles(&welded, &del, &vor, &pole_tets, &p.edges, mean_edge));
-                (mesh, uncovered)
+                (pole_tets, mesh)
             },
+        );
+        let ((edges, counts), uncovered) = rayon::join(
+            || welded.face_edges(),
+            || pole_mesh.as_ref().map(|_| coverage::uncovered_poles(&welded, &del, &vor, &pole_tets, &surface_edges, mean_edge)),
         );
         let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
         (welded.mesh.edges, welded.face_counts) = (edges, counts);

@@ -24,7 +24,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
-use crate::graph::Adjacency;
+use crate::graph::{split_rows_mut, Adjacency};
 use crate::types::{edges_and_face_counts, MedialMesh};
 use crate::voronoi::{VertexClass, Voronoi};
 
@@ -111,18 +111,22 @@ fn dual_face(
 
 /// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by their
 /// smallest tetrahedron and then by the edge's index in it. One parallel pass over the
-/// Delaunay edges `(a, b)`, `a < b`, from the graph rows: the cheap length test first, then the
+/// Delaunay edges `(a, b)`, `a < b`, from the graph rows: the cheap length test first, then
+/// whether a tetrahedron of `a` that is not inside contains `b` (marked once per `a`), then the
 /// walk of [`dual_face`]; the selected faces are then put in order by a sort of unique keys.
 pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Adjacency {
     let cos_min = criteria.min_separation_angle.cos();
     type Found = (Vec<(u64, u32, u32)>, Vec<u32>);
-    type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>);
-    let parts: Vec<Found> = (0..del.graph.len() as u32)
+    // Scratch per parallel part: the incident row of `a`, the walk's buffers, and per sample the
+    // last `a` whose edge to it has a tetrahedron that is not inside (such faces are not selected).
+    type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>, Vec<u32>);
+    let n = del.graph.len();
+    let parts: Vec<Found> = (0..n as u32)
         .into_par_iter()
-        .with_min_len(256)
+        .with_min_len(1024)
         .fold(
-            || (Scratch::default(), Found::default()),
-            |((mut incident, mut around, mut cycle), (mut keys, mut flat)), a| {
+            || ((Vec::new(), Vec::new(), Vec::new(), vec![u32::MAX; n]), Found::default()),
+            |((mut incident, mut around, mut cycle, mut outside_edge), (mut keys, mut flat)): (Scratch, Found), a| {
                 let pa = points[a as usize];
                 incident.clear();
                 for b in del.graph.neighbours(a as usize).iter().filter(|&&b| b > a) {
@@ -132,6 +136,14 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
                     if incident.is_empty() {
                         let row = del.incident.neighbours(a as usize);
                         incident.extend(row.iter().map(|&t| (t, del.tets[t as usize], vor.class[t as usize] == VertexClass::Inside)));
+                        for (_, tet, _) in incident.iter().filter(|i| !i.2) {
+                            for &v in tet {
+                                outside_edge[v as usize] = a;
+                            }
+                        }
+                    }
+                    if outside_edge[*b as usize] == a {
+                        continue;
                     }
                     cycle.clear();
                     if let Some(key) = dual_face(&incident, vor, points, (a, *b), cos_min, &mut around, &mut cycle) {
@@ -139,18 +151,18 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
                         flat.extend_from_slice(&cycle);
                     }
                 }
-                ((incident, around, cycle), (keys, flat))
+                ((incident, around, cycle, outside_edge), (keys, flat))
             },
         )
         .map(|(_, found)| found)
         .collect();
     let mut order: Vec<(u64, usize, u32, u32)> = parts
-        .iter()
+        .par_iter()
         .enumerate()
-        .flat_map(|(p, (keys, _))| keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
+        .flat_map_iter(|(p, (keys, _))| keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
     order.par_sort_unstable_by_key(|o| o.0);
-    let rows: Vec<&[u32]> = order.iter().map(|&(_, p, start, len)| &parts[p].1[start as usize..(start + len) as usize]).collect();
+    let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].1[start as usize..(start + len) as usize]).collect();
     Adjacency::from_rows(&rows)
 }
 
@@ -176,9 +188,10 @@ impl Subcomplex {
     /// Row `i`: the touching samples of vertex `i`, the four samples of its tetrahedron in
     /// `del`, ascending, as one flat table.
     pub fn touching(&self, del: &Delaunay) -> Adjacency {
-        let rows: Vec<[u32; 4]> = self.tets.par_iter().map(|&t| sorted_tet(del, t)).collect();
-        let offsets = (0..=rows.len()).map(|i| 4 * i).collect();
-        Adjacency::from_parts(offsets, rows.into_iter().flatten().collect())
+        let mut items = vec![0u32; 4 * self.tets.len()];
+        items.par_chunks_mut(4).zip(&self.tets).with_min_len(1024).for_each(|(row, &t)| row.copy_from_slice(&sorted_tet(del, t)));
+        let offsets = (0..=self.tets.len()).map(|i| 4 * i).collect();
+        Adjacency::from_parts(offsets, items)
     }
 }
 
@@ -198,7 +211,7 @@ pub(crate) fn sorted_tet(del: &Delaunay, t: u32) -> [u32; 4] {
 /// The medial surface mesh of the selected faces (`cycles`, see [`select_faces`]): Voronoi
 /// vertices renumbered in first-use order, each face fan-triangulated from its first vertex.
 /// Its edges and face counts are left empty: [`Subcomplex::face_edges`] gives them (a serial
-/// sort, which [`crate::medial_axis`] runs beside the poles).
+/// sort, which [`crate::medial_axis`] runs beside the search for the poles of uncovered samples).
 pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subcomplex {
     let mut index = vec![u32::MAX; del.tets.len()];
     let mut used = Vec::new();
@@ -212,13 +225,19 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
     }
     let centres = used.par_iter().map(|&t| vor.centres[t as usize]).collect();
     let radii = used.par_iter().map(|&t| vor.radii[t as usize]).collect();
-    let faces: Vec<[u32; 3]> = (0..cycles.len())
-        .into_par_iter()
-        .flat_map_iter(|f| {
-            let ids = cycles.neighbours(f);
-            let id = |k: usize| index[ids[k] as usize];
-            (1..ids.len().saturating_sub(1)).map(move |k| [id(0), id(k), id(k + 1)])
-        })
-        .collect();
+    // Face f's fan of `len - 2` triangles fills its own slice of the faces.
+    let mut fan_offsets = Vec::with_capacity(cycles.len() + 1);
+    fan_offsets.push(0);
+    for f in 0..cycles.len() {
+        fan_offsets.push(fan_offsets[f] + cycles.neighbours(f).len().saturating_sub(2));
+    }
+    let mut faces = vec![[0u32; 3]; fan_offsets[cycles.len()]];
+    split_rows_mut(&mut faces, &fan_offsets).into_par_iter().enumerate().with_min_len(1024).for_each(|(f, fan)| {
+        let ids = cycles.neighbours(f);
+        let id = |k: usize| index[ids[k] as usize];
+        for (k, tri) in fan.iter_mut().enumerate() {
+            *tri = [id(0), id(k + 1), id(k + 2)];
+        }
+    });
     Subcomplex { mesh: MedialMesh { centres, radii, edges: Vec::new(), faces, touching: Vec::new() }, tets: used, face_counts: Vec::new() }
 }

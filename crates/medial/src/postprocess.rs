@@ -134,16 +134,18 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32], merged: &[bool]) -> Vec<[u32
         .collect();
     let n = cluster.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
     let (offsets, sorted) = bucket_sort(n, &keys);
-    let mut keep: Vec<bool> = (0..mapped.len()).into_par_iter().map(|i| !touched(i)).collect();
-    for a in 0..n {
-        let row = &sorted[offsets[a]..offsets[a + 1]];
-        for (k, &(key, i)) in row.iter().enumerate() {
-            if k == 0 || row[k - 1].0 != key {
-                keep[i as usize] = true;
-            }
-        }
+    // A sorted key equal to the one before it in its row is a repeat (few: found in parallel,
+    // dropped in one pass).
+    let repeats: Vec<u32> = (0..n)
+        .into_par_iter()
+        .with_min_len(1024)
+        .flat_map_iter(|a| sorted[offsets[a]..offsets[a + 1]].windows(2).filter(|w| w[0].0 == w[1].0).map(|w| w[1].1))
+        .collect();
+    let mut keep: Vec<bool> = mapped.par_iter().enumerate().map(|(i, f)| !touched(i) || (f[0] != f[1] && f[1] != f[2] && f[2] != f[0])).collect();
+    for i in repeats {
+        keep[i as usize] = false;
     }
-    mapped.into_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
+    mapped.into_par_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
 }
 
 /// The sorted unique `edges` renumbered by `cluster`, sorted and unique, without self-loops.

@@ -1,7 +1,9 @@
 //! The medial mesh: medial ball centres and radii with their connectivity (paper section 3.2).
 
 use glam::DVec3;
-use rayon::slice::ParallelSliceMut;
+use rayon::prelude::*;
+
+use crate::graph::split_rows_mut;
 
 /// A discrete Medial Axis Transform: balls (centre, radius) connected by edges and triangles,
 /// possibly non-manifold; the in-memory form of the Q-MAT / Coverage Axis `.ma` file.
@@ -67,10 +69,16 @@ pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u3
     (edges, counts)
 }
 
+/// Old edges per piece of the parallel merge of [`add_isolated_edges`].
+const MERGE_PIECE: usize = 65536;
+
 /// Adds the isolated edges `extra` to the sorted unique `edges` with their face `counts` (see
 /// [`edges_and_face_counts`]): new edges get count 0, edges already present keep theirs. The
 /// result equals `edges_and_face_counts` over the faces and all isolated edges, without
-/// sorting the existing edges again.
+/// sorting the existing edges again: the sorted extra edges are merged in, in parallel pieces
+/// of the old edges, each with the extra edges that sort before the next piece's first edge
+/// and written straight into its place in the result (found by counting, per piece, the extra
+/// edges already present).
 pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
     let mut extra: Vec<[u32; 2]> = extra.iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
     extra.par_sort_unstable();
@@ -78,21 +86,48 @@ pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extr
     if extra.is_empty() {
         return;
     }
-    let (old_edges, old_counts) = (std::mem::take(edges), std::mem::take(counts));
-    edges.reserve(old_edges.len() + extra.len());
-    counts.reserve(old_edges.len() + extra.len());
+    let n = edges.len();
+    let bounds: Vec<usize> = (0..n.div_ceil(MERGE_PIECE).max(1)).map(|p| p * MERGE_PIECE).chain([n]).collect();
+    let pieces = bounds.len() - 1;
+    let cuts: Vec<usize> = (0..=pieces)
+        .map(|p| match p {
+            0 => 0,
+            p if p == pieces => extra.len(),
+            p => extra.partition_point(|e| *e < edges[bounds[p]]),
+        })
+        .collect();
+    let present: Vec<usize> = (0..pieces)
+        .into_par_iter()
+        .map(|p| extra[cuts[p]..cuts[p + 1]].iter().filter(|e| edges[bounds[p]..bounds[p + 1]].binary_search(e).is_ok()).count())
+        .collect();
+    let mut offsets = vec![0];
+    for p in 0..pieces {
+        offsets.push(offsets[p] + (bounds[p + 1] - bounds[p]) + (cuts[p + 1] - cuts[p]) - present[p]);
+    }
+    let (mut merged, mut merged_counts) = (vec![[0u32; 2]; offsets[pieces]], vec![0u32; offsets[pieces]]);
+    split_rows_mut(&mut merged, &offsets).into_par_iter().zip(split_rows_mut(&mut merged_counts, &offsets)).enumerate().for_each(
+        |(p, (out, out_counts))| {
+            let old = bounds[p]..bounds[p + 1];
+            merge_edges((&edges[old.clone()], &counts[old]), &extra[cuts[p]..cuts[p + 1]], (out, out_counts));
+        },
+    );
+    (*edges, *counts) = (merged, merged_counts);
+}
+
+/// Writes the sorted unique `old` edges (with their counts) and `extra` edges (sorted, unique;
+/// count 0 unless also in `old`) merged into `out` (edges, counts), which has exactly their
+/// number of distinct edges.
+fn merge_edges((old, old_counts): (&[[u32; 2]], &[u32]), extra: &[[u32; 2]], (out, out_counts): (&mut [[u32; 2]], &mut [u32])) {
     let (mut i, mut j) = (0, 0);
-    while i < old_edges.len() || j < extra.len() {
-        if j == extra.len() || (i < old_edges.len() && old_edges[i] <= extra[j]) {
-            if j < extra.len() && old_edges[i] == extra[j] {
+    for (e, c) in out.iter_mut().zip(out_counts.iter_mut()) {
+        if j == extra.len() || (i < old.len() && old[i] <= extra[j]) {
+            if j < extra.len() && old[i] == extra[j] {
                 j += 1;
             }
-            edges.push(old_edges[i]);
-            counts.push(old_counts[i]);
+            (*e, *c) = (old[i], old_counts[i]);
             i += 1;
         } else {
-            edges.push(extra[j]);
-            counts.push(0);
+            (*e, *c) = (extra[j], 0);
             j += 1;
         }
     }
@@ -118,5 +153,19 @@ mod tests {
         assert_eq!(edges, edges_with_isolated(&[], &all));
         assert_eq!(count_of(&edges, &counts, [3, 7]), Some(0));
         assert_eq!(count_of(&edges, &counts, [0, 1]), Some(3));
+    }
+
+    #[test]
+    fn added_isolated_edges_over_several_pieces() {
+        // Disjoint triangles give three edges each, more than three merge pieces in all; the
+        // isolated edges hit face edges, repeat, come reversed or as self-loops.
+        let faces: Vec<[u32; 3]> = (0..70_000).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect();
+        let mut rng = medialcad_mesh::geometry::SplitMix64::new(4);
+        let mut extra: Vec<[u32; 2]> = (0..20_000).map(|_| [(rng.next_f64() * 210_000.0) as u32, (rng.next_f64() * 210_000.0) as u32]).collect();
+        extra.extend((0..5_000).map(|i| [3 * i * 13 + 1, 3 * i * 13]));
+        extra.extend([[7, 7], [209_999, 209_998], [0, 209_999]]);
+        let (mut edges, mut counts) = edges_and_face_counts(&faces, &[]);
+        add_isolated_edges(&mut edges, &mut counts, &extra);
+        assert_eq!((edges, counts), edges_and_face_counts(&faces, &extra));
     }
 }
