@@ -64,7 +64,7 @@ fn dof_pattern(adjacency: &[Vec<u32>]) -> Result<(Vec<u32>, Vec<u32>), FemError>
 }
 
 /// Checks that every element's region has a valid material.
-fn check_materials(mesh: &TetMesh, materials: &[Material]) -> Result<(), FemError> {
+pub(crate) fn check_materials(mesh: &TetMesh, materials: &[Material]) -> Result<(), FemError> {
     materials.iter().try_for_each(Material::validate)?;
     if mesh.region.len() != mesh.n_elements() {
         return Err(FemError::Model(format!(

@@ -74,16 +74,15 @@ fn stiffness_rule(order: ElementOrder) -> &'static [[f64; 4]] {
     }
 }
 
-/// Element stiffness matrix, row-major (3 npe)^2 with local dof 3 a + component. Uses the
-/// isotropic closed form of B^T D B: K_ab,ij = lambda g_ai g_bj + mu g_aj g_bi + mu d_ij g_a.g_b,
-/// computed for b >= a and mirrored.
-/// Fails on an element with non-positive Jacobian (inverted or degenerate).
-pub fn element_stiffness(mesh: &TetMesh, e: usize, material: &Material) -> Result<Vec<f64>, FemError> {
-    let npe = mesh.order.nodes_per_element();
-    let n = 3 * npe;
-    let (lambda, mu) = material.lame();
+/// Calls `f(gradients, w)` at each point of the stiffness rule of element `e`, with the weight
+/// w = det J / (6 n_q) (reference tet volume 1/6, equal rule weights). Fails on an element with
+/// non-positive Jacobian (inverted or degenerate).
+fn for_each_stiffness_point(
+    mesh: &TetMesh,
+    e: usize,
+    mut f: impl FnMut(&PointGradients, f64),
+) -> Result<(), FemError> {
     let rule = stiffness_rule(mesh.order);
-    let mut k = vec![0.0; n * n];
     for l in rule {
         let p = point_gradients(mesh, e, l);
         if p.det_j.is_nan() || p.det_j <= 0.0 {
@@ -92,8 +91,21 @@ pub fn element_stiffness(mesh: &TetMesh, e: usize, material: &Material) -> Resul
                 p.det_j
             )));
         }
-        // Reference tet volume 1/6, rule weights equal.
-        let w = p.det_j / (6.0 * rule.len() as f64);
+        f(&p, p.det_j / (6.0 * rule.len() as f64));
+    }
+    Ok(())
+}
+
+/// Element stiffness matrix, row-major (3 npe)^2 with local dof 3 a + component. Uses the
+/// isotropic closed form of B^T D B: K_ab,ij = lambda g_ai g_bj + mu g_aj g_bi + mu d_ij g_a.g_b,
+/// computed for b >= a and mirrored.
+/// Fails on an element with non-positive Jacobian (inverted or degenerate).
+pub fn element_stiffness(mesh: &TetMesh, e: usize, material: &Material) -> Result<Vec<f64>, FemError> {
+    let npe = mesh.order.nodes_per_element();
+    let n = 3 * npe;
+    let (lambda, mu) = material.lame();
+    let mut k = vec![0.0; n * n];
+    for_each_stiffness_point(mesh, e, |p, w| {
         for a in 0..npe {
             let ga = p.grads[a].to_array();
             for b in a..npe {
@@ -108,7 +120,7 @@ pub fn element_stiffness(mesh: &TetMesh, e: usize, material: &Material) -> Resul
                 }
             }
         }
-    }
+    })?;
     // Mirror the upper triangle: K is exactly (bitwise) symmetric.
     for r in 0..n {
         for c in 0..r {
@@ -118,23 +130,54 @@ pub fn element_stiffness(mesh: &TetMesh, e: usize, material: &Material) -> Resul
     Ok(k)
 }
 
+/// Derivative of the element strain energy u_e^T K_e u_e (twice the energy) with respect to the
+/// position of each of the element's nodes, in element node order, for the global displacement
+/// vector `u`. Analytic derivative of the quadrature formula of [`element_stiffness`]: with
+/// d(det J)/dx_b = det J g_b and dg_a/dx_b = -g_b g_a^T (g = physical shape function gradients),
+/// the derivative is sum_q w_q (psi I - 2 H^T sigma) g_b, where H = grad u, psi = eps : sigma and
+/// psi/2 I - H^T sigma is Eshelby's energy-momentum tensor (configurational force).
+/// Fails on an element with non-positive Jacobian.
+pub fn element_energy_shape_gradient(
+    mesh: &TetMesh,
+    e: usize,
+    u: &[f64],
+    material: &Material,
+) -> Result<Vec<DVec3>, FemError> {
+    let (lambda, mu) = material.lame();
+    let mut grad = vec![DVec3::ZERO; mesh.order.nodes_per_element()];
+    for_each_stiffness_point(mesh, e, |p, w| {
+        let h = displacement_gradient(mesh, e, p, u);
+        let eps = 0.5 * (h + h.transpose());
+        let trace = eps.x_axis.x + eps.y_axis.y + eps.z_axis.z;
+        let sigma = DMat3::from_diagonal(DVec3::splat(lambda * trace)) + 2.0 * mu * eps;
+        let psi = (0..3).map(|j| eps.col(j).dot(sigma.col(j))).sum::<f64>();
+        let tensor = DMat3::from_diagonal(DVec3::splat(psi)) - 2.0 * h.transpose() * sigma;
+        for (g, &gb) in grad.iter_mut().zip(&p.grads) {
+            *g += w * (tensor * gb);
+        }
+    })?;
+    Ok(grad)
+}
+
+/// Displacement gradient H = grad u = sum_a u_a g_a^T (H_ij = du_i/dx_j) of element `e` at a
+/// point, from the global displacement vector `u` (dof = 3 node + component).
+fn displacement_gradient(mesh: &TetMesh, e: usize, p: &PointGradients, u: &[f64]) -> DMat3 {
+    let mut h = DMat3::ZERO;
+    for (a, &node) in mesh.element(e).iter().enumerate() {
+        let d = 3 * node as usize;
+        let ua = DVec3::new(u[d], u[d + 1], u[d + 2]);
+        let g = p.grads[a];
+        h += DMat3::from_cols(ua * g.x, ua * g.y, ua * g.z);
+    }
+    h
+}
+
 /// Small strain (Voigt xx, yy, zz, yz, xz, xy; engineering shear) of element `e` at barycentric
 /// point `l`, from the global displacement vector `u` (dof = 3 node + component).
 pub fn element_strain(mesh: &TetMesh, e: usize, u: &[f64], l: &[f64; 4]) -> [f64; 6] {
-    let p = point_gradients(mesh, e, l);
-    let mut s = [0.0; 6];
-    for (a, &node) in mesh.element(e).iter().enumerate() {
-        let g = p.grads[a];
-        let d = 3 * node as usize;
-        let (ux, uy, uz) = (u[d], u[d + 1], u[d + 2]);
-        s[0] += g.x * ux;
-        s[1] += g.y * uy;
-        s[2] += g.z * uz;
-        s[3] += g.z * uy + g.y * uz;
-        s[4] += g.z * ux + g.x * uz;
-        s[5] += g.y * ux + g.x * uy;
-    }
-    s
+    let h = displacement_gradient(mesh, e, &point_gradients(mesh, e, l), u);
+    let at = |i: usize, j: usize| h.col(j)[i];
+    [at(0, 0), at(1, 1), at(2, 2), at(1, 2) + at(2, 1), at(0, 2) + at(2, 0), at(0, 1) + at(1, 0)]
 }
 
 /// Stress sigma = D eps (Voigt xx, yy, zz, yz, xz, xy) of element `e` at its centroid; exact for

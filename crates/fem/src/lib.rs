@@ -8,6 +8,7 @@ pub mod material;
 pub mod meshing;
 pub mod model;
 pub mod select;
+pub mod shape_gradient;
 pub mod loads;
 pub mod output;
 pub mod run;
