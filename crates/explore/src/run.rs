@@ -30,7 +30,7 @@ use crate::nondesign::{non_design, non_design_markdown};
 use crate::union::{largest_body, part_solid};
 use crate::pictures;
 use crate::pipeline::{prepare_surface, reconstruct, write_reconstruction, ReconstructOptions};
-use crate::study::{DesignSpace, LoadedStudy};
+use crate::study::{DesignSpace, FeSurface, LoadedStudy};
 use crate::ExploreError;
 
 /// One row of `table.csv` (the paper's Fig. 12, one load case of one model).
@@ -179,7 +179,7 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     }
     progress.end();
     let fe = |name: &str, mesh: &TriMesh| -> Result<PartFe, ExploreError> {
-        part_fe(&study.fe_model, mesh, element_size, &dir.join(format!("fe_{name}")), progress)
+        part_fe(&study.fe_model, mesh, element_size, study.study.fe.surface, &dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {name}: {e}")))
     };
     progress.begin("containment", None);
@@ -225,37 +225,47 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
 /// of crossings at any edge length) by [`RemeshOptions::for_tet_mesh`], curvature-adapted and
 /// volume-keeping, so that rounded rims keep their volume (the cantilever reconstruction lost
 /// 10.8 % at 1.5 mm uniformly, 0.9 % so) at about the uniform surface's tet count; then
-/// tet-meshed and solved; the results per load case, written into `out_dir`. A remeshed
+/// tet-meshed and solved; the results per load case, written into `out_dir`. With
+/// [`FeSurface::Contoured`] the part is contoured first (as below); a remeshed
 /// surface that TetGen or its input check refuses (the remesher leaves the input as it is
 /// around crossings it cannot avoid, such as a Boolean's slivers and pinches) is rebuilt by
 /// [`contour_solid`] at [`CONTOUR_SPACING`] of the element size, reduced to its largest piece
 /// and remeshed again; a surface TetGen still cannot mesh is an error naming the cause. How the
 /// surface was made, with its volumes, goes to `out_dir/remesh.txt` and [`PartFe::surface`].
-pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, out_dir: &Path, progress: &dyn Progress) -> Result<PartFe, ExploreError> {
+pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: FeSurface, out_dir: &Path, progress: &dyn Progress) -> Result<PartFe, ExploreError> {
     let options = RemeshOptions::for_tet_mesh(element_size);
-    let remeshed = isotropic_remesh(mesh, &options)?;
-    let mut surface = format!("FE surface {}\n", remeshed.volume);
-    let report = match run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress) {
-        Ok(report) => report,
-        Err(FemError::Meshing(why)) => {
-            let h = CONTOUR_SPACING * element_size;
-            let body = largest_body(&contour_solid(mesh, h, MAX_CONTOUR_POINTS)?);
-            let part_volume = mesh.signed_volume();
-            let volume = body.solid.signed_volume();
-            let remeshed = isotropic_remesh(&body.solid, &options)?;
-            let _ = write!(
-                surface,
-                "not used (tet meshing failed: {why}); rebuilt from the part's signed distance on a lattice of spacing {h}: volume {volume:.6e} ({:+.2} % of the part's {part_volume:.6e})",
-                100.0 * (volume / part_volume - 1.0),
-            );
-            if !body.dropped.is_empty() || !body.filled.is_empty() {
-                let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
+    let design = |surface: TriMesh| [("design".to_string(), surface)];
+    let mut surface = String::new();
+    if kind == FeSurface::Remeshed {
+        let remeshed = isotropic_remesh(mesh, &options)?;
+        let _ = writeln!(surface, "FE surface {}", remeshed.volume);
+        match run_fe(model, &design(remeshed.mesh), out_dir, progress) {
+            Ok(report) => return finish_part_fe(out_dir, report, surface),
+            Err(FemError::Meshing(why)) => {
+                let _ = write!(surface, "not used (tet meshing failed: {why}); ");
             }
-            let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
-            run_fe(model, &[("design".to_string(), remeshed.mesh)], out_dir, progress)?
+            Err(e) => return Err(e.into()),
         }
-        Err(e) => return Err(e.into()),
-    };
+    }
+    let h = CONTOUR_SPACING * element_size;
+    let body = largest_body(&contour_solid(mesh, h, MAX_CONTOUR_POINTS)?);
+    let (part_volume, volume) = (mesh.signed_volume(), body.solid.signed_volume());
+    let remeshed = isotropic_remesh(&body.solid, &options)?;
+    let _ = write!(
+        surface,
+        "rebuilt from the part's signed distance on a lattice of spacing {h}: volume {volume:.6e} ({:+.2} % of the part's {part_volume:.6e})",
+        100.0 * (volume / part_volume - 1.0),
+    );
+    if !body.dropped.is_empty() || !body.filled.is_empty() {
+        let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
+    }
+    let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
+    let report = run_fe(model, &design(remeshed.mesh), out_dir, progress)?;
+    finish_part_fe(out_dir, report, surface)
+}
+
+/// [`part_fe`]'s result, its surface record written to `out_dir/remesh.txt`.
+fn finish_part_fe(out_dir: &Path, report: medialcad_fem::run::FeReport, surface: String) -> Result<PartFe, ExploreError> {
     write_text(&out_dir.join("remesh.txt"), &surface)?;
     Ok(PartFe { cases: report.cases, surface })
 }
@@ -382,6 +392,16 @@ mod tests {
         let offset = part.positions.len() as u32;
         part.positions.extend(&cube.positions);
         part.triangles.extend(cube.triangles.iter().map(|t| t.map(|v| v + offset)));
+        let run = bar_pull(&part, FeSurface::Remeshed);
+        assert!(run.surface.contains("not used (tet meshing failed"), "{}", run.surface);
+        // Asked for, the bar alone is contoured at once.
+        let run = bar_pull(&bar, FeSurface::Contoured);
+        assert!(run.surface.starts_with("rebuilt from the part's signed distance"), "{}", run.surface);
+    }
+
+    /// [`part_fe`] of a part holding the bar 20 x 4 x 4 clamped at x = 0 and pulled at x = 20,
+    /// its compliance checked against the 1-D value.
+    fn bar_pull(part: &TriMesh, kind: FeSurface) -> PartFe {
         let model = FeModel::from_toml(
             r#"
 element = "tet4"
@@ -405,14 +425,14 @@ force = [10.0, 0.0, 0.0]
 "#,
         )
         .expect("model");
-        let out = std::env::temp_dir().join(format!("medialcad-part-fe-contour-{}", std::process::id()));
-        let run = part_fe(&model, &part, 1.0, &out, &NoProgress).expect("FE of the contoured part");
+        let out = std::env::temp_dir().join(format!("medialcad-part-fe-contour-{}-{kind:?}", std::process::id()));
+        let run = part_fe(&model, part, 1.0, kind, &out, &NoProgress).expect("FE of the contoured part");
         let _ = std::fs::remove_dir_all(&out);
-        assert!(run.surface.contains("not used (tet meshing failed"), "{}", run.surface);
         let c = run.cases[0].compliance;
         // With nu = 0 the clamped bar is uniaxial: 10^2 * 20 / (1000 * 16); Tet4 is stiffer, and
         // the contour rounds the edges by about a quarter of an element.
         let exact = 100.0 * 20.0 / (1000.0 * 16.0);
         assert!(c > 0.9 * exact && c < 1.1 * exact, "compliance {c} vs {exact}");
+        run
     }
 }

@@ -100,6 +100,24 @@ pub struct FeSpec {
     /// keep-outs ([`crate::keepout`]) cut off.
     #[serde(default)]
     pub clip_reconstruction: bool,
+    /// How each part's surface for tet meshing is made (default `"remeshed"`).
+    #[serde(default)]
+    pub surface: FeSurface,
+}
+
+/// How [`crate::run::part_fe`] makes a part's surface for tet meshing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FeSurface {
+    /// The part remeshed at the element size; rebuilt by contouring only when tet meshing
+    /// refuses it.
+    #[default]
+    Remeshed,
+    /// The part rebuilt from its signed distance on a lattice of a quarter of the element size
+    /// first, then remeshed: sheets of the part nearer to each other than that merge, so that
+    /// TetGen does not refine between them (SimJEB 631's reconstruction: 1.73 M tets remeshed,
+    /// 0.45 M contoured, compliance within 0.6 %).
+    Contoured,
 }
 
 /// A study with its paths resolved against the study file's folder, and its FE model loaded.

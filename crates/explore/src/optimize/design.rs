@@ -178,6 +178,8 @@ pub struct Designer<'a> {
     pub targets: &'a [Target],
     pub model: FeModel,
     pub element_size: f64,
+    /// How each design's FE surface is made (the study's).
+    pub surface: crate::study::FeSurface,
     pub space: &'a SpaceShape,
     /// Non-design bodies joined to every design for FE and containment, but for `left_out`.
     pub bodies: &'a [(String, TriMesh)],
@@ -215,7 +217,7 @@ impl Designer<'_> {
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
-        let cases = crate::run::part_fe(&self.model, &part.solid, self.element_size, &out, &NoProgress);
+        let cases = crate::run::part_fe(&self.model, &part.solid, self.element_size, self.surface, &out, &NoProgress);
         let _ = std::fs::remove_dir_all(&out);
         let fe = start.elapsed().as_secs_f64() - union;
         let contained = containment(&part.union, self.space, self.containment_samples);
