@@ -215,9 +215,9 @@ impl StudyContext<'_> {
             return Ok(self.proposal_rows().iter().map(|r| r.k).collect());
         }
         let out = designer.scratch.join("proposal");
-        let cases = part_fe(&designer.model, self.proposal_part, designer.element_size, designer.surface, &out, &medialcad_mesh::progress::NoProgress);
+        let fe = part_fe(&designer.model, self.proposal_part, designer.element_size, designer.surface, &out, &medialcad_mesh::progress::NoProgress);
         let _ = std::fs::remove_dir_all(&out);
-        Ok(cases?.cases.iter().map(|c| c.k).collect())
+        Ok(fe?.cases.iter().map(|c| c.k).collect())
     }
 
     /// Exports a design (STEP, STL, OBJ and the reproducing edits file into `dir/NAME/`), reruns
@@ -252,10 +252,10 @@ impl StudyContext<'_> {
         );
         let text = design::edits_toml(&header, &self.reconstruction.base_cage, &self.options.solid, self.study.study.reconstruction.edits.as_deref(), &parameter_edits)?;
         write_text(&out.join("edits.toml"), &text)?;
-        let cases = part_fe(&self.study.fe_model, &part.solid, self.element_size, self.study.study.fe.surface, &self.dir.join(format!("fe_{name}")), progress)
+        let fe = part_fe(&self.study.fe_model, &part.solid, self.element_size, self.study.study.fe.surface, &self.dir.join(format!("fe_{name}")), progress)
             .map_err(|e| ExploreError::Input(format!("FE of the {model} design: {e}")))?;
         let contained = containment(&part.union, self.space, CONTAINMENT_SAMPLES);
-        Ok((rows(model, &cases.cases, self.space_volume, &contained, Some(&self.proposal_rows())), part.report))
+        Ok((rows(model, &fe.cases, self.space_volume, &contained, Some(&self.proposal_rows())), part.report))
     }
 }
 

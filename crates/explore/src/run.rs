@@ -248,19 +248,28 @@ pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: 
         }
     }
     let h = CONTOUR_SPACING * element_size;
-    let body = largest_body(&contour_solid(mesh, h, MAX_CONTOUR_POINTS)?);
+    let first = surface.clone();
+    let context = |e: String| ExploreError::Input(format!("{first}the contoured FE surface failed: {e}"));
+    progress.begin("contouring", None);
+    let contoured = contour_solid(mesh, h, MAX_CONTOUR_POINTS).map_err(|e| context(e.to_string()));
+    progress.end();
+    let body = largest_body(&contoured?);
     let (part_volume, volume) = (mesh.signed_volume(), body.solid.signed_volume());
-    let remeshed = isotropic_remesh(&body.solid, &options)?;
+    let remeshed = isotropic_remesh(&body.solid, &options).map_err(|e| context(e.to_string()))?;
+    let change = volume / part_volume - 1.0;
+    if change.abs() > CONTOUR_WARNING || body.dropped.iter().sum::<f64>() > CONTOUR_WARNING * part_volume {
+        let _ = write!(surface, "warning: the contour changes the part by more than {:.0} % of its volume; ", 100.0 * CONTOUR_WARNING);
+    }
     let _ = write!(
         surface,
         "rebuilt from the part's signed distance on a lattice of spacing {h}: volume {volume:.6e} ({:+.2} % of the part's {part_volume:.6e})",
-        100.0 * (volume / part_volume - 1.0),
+        100.0 * change,
     );
     if !body.dropped.is_empty() || !body.filled.is_empty() {
         let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
     }
     let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
-    let report = run_fe(model, &design(remeshed.mesh), out_dir, progress)?;
+    let report = run_fe(model, &design(remeshed.mesh), out_dir, progress).map_err(|e| context(e.to_string()))?;
     finish_part_fe(out_dir, report, surface)
 }
 
@@ -274,7 +283,11 @@ fn finish_part_fe(out_dir: &Path, report: medialcad_fem::run::FeReport, surface:
 /// edges (about the spacing) stays well inside an element.
 const CONTOUR_SPACING: f64 = 0.25;
 
-/// Most lattice points of a contoured FE surface (about 1 GB of lattice data).
+/// A contour that changes the part's volume, or drops detached pieces, by more than this fraction
+/// of it is a warning in its record.
+const CONTOUR_WARNING: f64 = 0.02;
+
+/// Most lattice points of a contoured FE surface (about 1.3 GB of lattice data).
 const MAX_CONTOUR_POINTS: usize = 60_000_000;
 
 /// Results of [`part_fe`].

@@ -217,12 +217,12 @@ impl Designer<'_> {
         let union = start.elapsed().as_secs_f64();
         let n = self.counter.fetch_add(1, Ordering::Relaxed);
         let out = self.scratch.join(format!("evaluation_{n}"));
-        let cases = crate::run::part_fe(&self.model, &part.solid, self.element_size, self.surface, &out, &NoProgress);
+        let run = crate::run::part_fe(&self.model, &part.solid, self.element_size, self.surface, &out, &NoProgress);
         let _ = std::fs::remove_dir_all(&out);
         let fe = start.elapsed().as_secs_f64() - union;
         let contained = containment(&part.union, self.space, self.containment_samples);
         let times = [0.0, union, fe, start.elapsed().as_secs_f64() - union - fe];
-        Ok(Measured { cases: cases?.cases, containment: contained, volume: part.union.signed_volume(), times })
+        Ok(Measured { cases: run?.cases, containment: contained, volume: part.union.signed_volume(), times })
     }
 
     /// Builds and measures the design `values`.
