@@ -28,6 +28,17 @@ fn unknown_key_is_named() {
 }
 
 #[test]
+fn fe_surface_takes_the_two_named_kinds() {
+    use medialcad_explore::study::FeSurface;
+    assert_eq!(load_study(&write_study("remeshed.toml", GOOD)).unwrap().study.fe.surface, FeSurface::Remeshed);
+    let text = GOOD.replace("[fe]", "[fe]\nsurface = \"contoured\"");
+    assert_eq!(load_study(&write_study("contoured.toml", &text)).unwrap().study.fe.surface, FeSurface::Contoured);
+    let text = GOOD.replace("[fe]", "[fe]\nsurface = \"voxels\"");
+    let e = load_study(&write_study("voxels.toml", &text)).unwrap_err().to_string();
+    assert!(e.contains("voxels") && e.contains("contoured"), "{e}");
+}
+
+#[test]
 fn missing_file_is_named() {
     let text = GOOD.replace("cantilever_box.stl", "nothing_here.stl");
     let e = load_study(&write_study("missing.toml", &text)).unwrap_err().to_string();
