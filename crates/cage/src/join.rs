@@ -7,7 +7,8 @@
 //! pieces (Kruskal 1956: shortest bridges first, one per pair of pieces), and from every free
 //! strip end (an edge whose two corners have no other face) to the nearest edge of another group.
 //! A bridge is kept only when it spans material (its middle and the midpoints of its sides lie
-//! inside the proposal) and crosses no cage face.
+//! inside the proposal) and crosses no cage face. Beyond the spanning forest, a face bridges
+//! from its free edges once, and never onto a rim edge that already has a bridge.
 
 use glam::DVec3;
 use medialcad_mesh::check::triangle_intersection;
@@ -78,11 +79,19 @@ pub fn join_pieces(cage: &mut Cage, surface: &TriMesh, options: &JoinOptions) ->
     let diagonal = bbox_of(&p).map_or(1.0, |(lo, hi)| lo.distance(hi));
     let mut pieces = UnionFind::new(n_faces);
     let mut used = std::collections::BTreeSet::new();
+    let mut bridged = std::collections::BTreeSet::new();
     let mut bridges = 0;
     for link in links {
         let (ff, tf) = (edges[&link.from][0], edges[&link.to][0]);
         let apart = pieces.find(roots[ff as usize]) != pieces.find(roots[tf as usize]);
-        if used.contains(&link.from) || !(apart || free(&link.from)) {
+        // A bridge from a free edge into a piece its face already joins needs a face without a
+        // bridge and a target rim edge without one: a strip of one quad has four free edges,
+        // and on the GE bracket three of them and a sheet edge bridged onto one sheet rim edge
+        // (a junction of five faces, the strip closed round it), whose dilation overshot the
+        // proposal by 14 mm.
+        let rim_taken = edges[&link.to].len() == 1 && used.contains(&link.to);
+        let extra_end = free(&link.from) && !bridged.contains(&ff) && !rim_taken;
+        if used.contains(&link.from) || !(apart || extra_end) {
             continue;
         }
         let quad = bridge(&cage.mesh.faces[ff as usize], link.from, link.to, &p);
@@ -92,6 +101,7 @@ pub fn join_pieces(cage: &mut Cage, surface: &TriMesh, options: &JoinOptions) ->
             continue;
         }
         used.insert(link.from);
+        bridged.insert(ff);
         if edges[&link.to].len() == 1 {
             used.insert(link.to);
         }
