@@ -61,3 +61,23 @@ pub fn compliance_shape_gradient(
     }
     Ok(grad)
 }
+
+/// dV/dx_n for every node n of the mesh volume [`TetMesh::volume`] (from the elements' corners,
+/// exact for straight-sided Tet10): for a tetrahedron p0..p3, dV/dp1 = (p2 - p0) x (p3 - p0) / 6
+/// and cyclically, dV/dp0 = -(dV/dp1 + dV/dp2 + dV/dp3); mid-edge nodes get zero. With
+/// [`compliance_shape_gradient`] it gives the shape gradient of k = c V:
+/// dk/dx = V dc/dx + c dV/dx. Summed per node in element order (deterministic).
+pub fn volume_shape_gradient(mesh: &TetMesh) -> Vec<DVec3> {
+    let mut grad = vec![DVec3::ZERO; mesh.nodes.len()];
+    for e in 0..mesh.n_elements() {
+        let c = mesh.element(e);
+        let p = |i: usize| mesh.nodes[c[i] as usize];
+        let (a, b, d) = (p(1) - p(0), p(2) - p(0), p(3) - p(0));
+        let g = [b.cross(d) / 6.0, d.cross(a) / 6.0, a.cross(b) / 6.0];
+        for (k, gk) in g.iter().enumerate() {
+            grad[c[k + 1] as usize] += *gk;
+        }
+        grad[c[0] as usize] -= g[0] + g[1] + g[2];
+    }
+    grad
+}

@@ -8,7 +8,7 @@ mod fe_support;
 use fe_support::{boundary_nodes, dot, perturb_interior, prescribe, traction_load, SplitMix};
 use glam::DVec3;
 use medialcad_fem::assembly::assemble_stiffness;
-use medialcad_fem::shape_gradient::compliance_shape_gradient;
+use medialcad_fem::shape_gradient::{compliance_shape_gradient, volume_shape_gradient};
 use medialcad_fem::solve::{solve, SolveOptions, SolverChoice};
 use medialcad_fem::{ElementOrder, Material, TetMesh};
 
@@ -225,3 +225,31 @@ fn bad_input_is_an_error() {
     assert!(compliance_shape_gradient(&inverted, &materials, &u).unwrap_err().to_string().contains("Jacobian"));
 }
 
+
+#[test]
+fn volume_gradient_matches_differences_scaling_and_translation() {
+    for order in [ElementOrder::Tet4, ElementOrder::Tet10] {
+        let mesh = beam(order, STOCKY, [6, 2, 2]);
+        let grad = volume_shape_gradient(&mesh);
+        // Central differences (the volume is a cubic of each coordinate: exact up to round-off
+        // for a step much smaller than the elements).
+        let h = 1e-4;
+        for n in (0..mesh.nodes.len()).step_by(7) {
+            for axis in 0..3 {
+                let moved = |s: f64| {
+                    let mut m = mesh.clone();
+                    m.nodes[n][axis] += s;
+                    m.volume()
+                };
+                let difference = (moved(h) - moved(-h)) / (2.0 * h);
+                assert!((difference - grad[n][axis]).abs() < 1e-6 * (1.0 + grad[n].length()), "{order:?} node {n} axis {axis}: {difference} vs {}", grad[n][axis]);
+            }
+        }
+        // Homogeneous of degree 3: sum x . dV/dx = 3 V; a translation keeps V.
+        let v = mesh.volume();
+        let euler: f64 = mesh.nodes.iter().zip(&grad).map(|(x, g)| x.dot(*g)).sum();
+        assert!((euler / (3.0 * v) - 1.0).abs() < 1e-12, "{order:?}: {euler} vs 3 V = {}", 3.0 * v);
+        let total: DVec3 = grad.iter().copied().sum();
+        assert!(total.length() < 1e-9 * v, "{order:?}: sum of gradients {total}");
+    }
+}
