@@ -402,9 +402,7 @@ mod tests {
         let bar = box_mesh(DVec3::ZERO, DVec3::new(20.0, 4.0, 4.0));
         let cube = box_mesh(DVec3::new(8.0, 4.0, 4.0), DVec3::new(10.0, 6.0, 6.0));
         let mut part = bar.clone();
-        let offset = part.positions.len() as u32;
-        part.positions.extend(&cube.positions);
-        part.triangles.extend(cube.triangles.iter().map(|t| t.map(|v| v + offset)));
+        part.append(&cube);
         let run = bar_pull(&part, FeSurface::Remeshed);
         assert!(run.surface.contains("not used (tet meshing failed"), "{}", run.surface);
         // Asked for, the bar alone is contoured at once.

@@ -158,10 +158,7 @@ fn self_intersecting_surface_is_rejected_naming_the_body() {
     let a = box_mesh(DVec3::ZERO, DVec3::ONE);
     let b = box_mesh(DVec3::splat(0.5), DVec3::splat(1.5));
     let mut both = a.clone();
-    let off = both.positions.len() as u32;
-    both.positions.extend(&b.positions);
-    both.triangles
-        .extend(b.triangles.iter().map(|t| t.map(|v| v + off)));
+    both.append(&b);
     let err = mesh_bodies(&[("knot".into(), both)], &tet4(0.2)).unwrap_err();
     let msg = err.to_string();
     eprintln!("{msg}");
@@ -213,10 +210,7 @@ fn overlapping_bodies_and_split_bodies_are_rejected() {
     assert!(msg.contains("overlap"), "{msg}");
     let far = box_mesh(DVec3::splat(5.0), DVec3::splat(6.0));
     let mut two = a.clone();
-    let off = two.positions.len() as u32;
-    two.positions.extend(&far.positions);
-    two.triangles
-        .extend(far.triangles.iter().map(|t| t.map(|v| v + off)));
+    two.append(&far);
     let msg = mesh_bodies(&[("pair".into(), two)], &tet4(0.2))
         .unwrap_err()
         .to_string();

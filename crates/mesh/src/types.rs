@@ -26,6 +26,13 @@ impl TriMesh {
         Self { positions, triangles }
     }
 
+    /// Adds the vertices and triangles of `other` (not shared with this mesh's): a soup of bodies.
+    pub fn append(&mut self, other: &TriMesh) {
+        let offset = self.positions.len() as u32;
+        self.positions.extend(&other.positions);
+        self.triangles.extend(other.triangles.iter().map(|t| t.map(|v| v + offset)));
+    }
+
     /// The three corner positions of triangle `t`.
     pub fn corners(&self, t: usize) -> [DVec3; 3] {
         let [a, b, c] = self.triangles[t];

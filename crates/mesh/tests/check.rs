@@ -54,11 +54,8 @@ fn cube(lo: DVec3, size: f64) -> TriMesh {
 
 /// Two meshes in one, without sharing vertices (a soup of bodies).
 fn union(a: &TriMesh, b: &TriMesh) -> TriMesh {
-    let n = a.positions.len() as u32;
     let mut m = a.clone();
-    m.positions.extend(&b.positions);
-    m.triangles
-        .extend(b.triangles.iter().map(|t| t.map(|v| v + n)));
+    m.append(b);
     m
 }
 

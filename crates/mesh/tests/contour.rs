@@ -72,9 +72,7 @@ fn boxes_touching_along_an_edge_become_clean() {
 /// The triangles of `a` and `b` in one mesh (vertices not shared).
 fn joined(a: &TriMesh, b: &TriMesh) -> TriMesh {
     let mut both = a.clone();
-    let offset = both.positions.len() as u32;
-    both.positions.extend(&b.positions);
-    both.triangles.extend(b.triangles.iter().map(|t| t.map(|v| v + offset)));
+    both.append(b);
     both
 }
 
