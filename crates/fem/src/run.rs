@@ -11,7 +11,7 @@ use rayon::prelude::*;
 
 use crate::assembly::assemble_stiffness;
 use crate::element::element_stress;
-use crate::loads::boundary_conditions;
+use crate::loads::{boundary_conditions, BoundaryConditions};
 use crate::material::von_mises;
 use crate::meshing::{mesh_bodies, BodyMesh};
 use crate::model::FeModel;
@@ -49,6 +49,41 @@ pub struct FeReport {
     pub cases: Vec<CaseResult>,
 }
 
+/// A model meshed and its boundary conditions resolved, before any assembly: the tet mesh, the
+/// fixed DOFs and load vectors per case (frozen: a morphing optimizer keeps them while it moves
+/// the nodes), the material and the meshing wall time.
+#[derive(Debug, Clone)]
+pub struct MeshedModel {
+    pub mesh: BodyMesh,
+    pub bc: BoundaryConditions,
+    /// The material of every body.
+    pub material: Material,
+    pub mesh_time_s: f64,
+}
+
+impl MeshedModel {
+    /// The material list of the mesh's regions (one per body).
+    pub fn materials(&self) -> Vec<Material> {
+        vec![self.material; self.mesh.body_names.len()]
+    }
+}
+
+/// Validates the model against the bodies `(name, closed surface)`, tet-meshes them and resolves
+/// the fixtures and loads on the mesh (the first half of [`run_fe`]; writes nothing).
+pub fn mesh_model(model: &FeModel, bodies: &[(String, TriMesh)], progress: &dyn Progress) -> Result<MeshedModel, FemError> {
+    let start = Instant::now();
+    model.validate()?;
+    let names: Vec<&str> = bodies.iter().map(|(n, _)| n.as_str()).collect();
+    model.check_bodies(&names)?;
+    let material = model.material.material()?;
+    progress.begin("tet meshing", None);
+    let mesh = mesh_bodies(bodies, &model.mesh_options())?;
+    progress.end();
+    let mesh_time_s = start.elapsed().as_secs_f64();
+    let bc = boundary_conditions(model, &mesh)?;
+    Ok(MeshedModel { mesh, bc, material, mesh_time_s })
+}
+
 /// Run the model on the bodies `(name, closed surface)` and write results.csv, results.json,
 /// `<load case>.vtu` (if enabled) and mesh.json (if enabled) into `out_dir`.
 pub fn run_fe(
@@ -57,21 +92,19 @@ pub fn run_fe(
     out_dir: &Path,
     progress: &dyn Progress,
 ) -> Result<FeReport, FemError> {
+    let meshed = mesh_model(model, bodies, progress)?;
+    solve_model(model, &meshed, out_dir, progress)
+}
+
+/// Assembles and solves a meshed model for every load case and writes its results into
+/// `out_dir` (the second half of [`run_fe`]).
+pub fn solve_model(model: &FeModel, meshed: &MeshedModel, out_dir: &Path, progress: &dyn Progress) -> Result<FeReport, FemError> {
     let start = Instant::now();
-    model.validate()?;
-    let names: Vec<&str> = bodies.iter().map(|(n, _)| n.as_str()).collect();
-    model.check_bodies(&names)?;
-    let material = model.material.material()?;
-
-    progress.begin("tet meshing", None);
-    let mesh = mesh_bodies(bodies, &model.mesh_options())?;
-    progress.end();
-    let mesh_time = start.elapsed();
-    let bc = boundary_conditions(model, &mesh)?;
-
+    let MeshedModel { mesh, bc, material, mesh_time_s } = meshed;
+    let material = *material;
     progress.begin("assembly", None);
     let t = Instant::now();
-    let k = assemble_stiffness(&mesh.mesh, &vec![material; bodies.len()])?;
+    let k = assemble_stiffness(&mesh.mesh, &meshed.materials())?;
     let assembly_time = t.elapsed();
     progress.end();
 
@@ -85,36 +118,13 @@ pub fn run_fe(
     progress.advance(model.load_cases.len() as u64);
     progress.end();
 
-    let volume = mesh.mesh.volume();
-    let total_time = start.elapsed().as_secs_f64();
-    let cases: Vec<CaseResult> = model
-        .load_cases
-        .iter()
-        .zip(bc.loads.iter().zip(&solution.displacements))
-        .map(|(case, (f, u))| {
-            let compliance: f64 = f.iter().zip(u).map(|(a, b)| a * b).sum();
-            CaseResult {
-                load_case: case.name.clone(),
-                elements: mesh.mesh.n_elements(),
-                dofs: u.len(),
-                volume,
-                compliance,
-                strain_energy: 0.5 * compliance,
-                max_displacement: u
-                    .chunks(3)
-                    .map(|d| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
-                    .fold(0.0, f64::max),
-                k: compliance * volume,
-                k_vf: model.design_volume.map(|vd| compliance * volume / vd),
-                time_s: total_time,
-            }
-        })
-        .collect();
+    let total_time = mesh_time_s + start.elapsed().as_secs_f64();
+    let cases = case_results(model, &mesh.mesh, &bc.loads, &solution.displacements, total_time);
 
     progress.begin("writing results", None);
     write_outputs(
         model,
-        &mesh,
+        mesh,
         &material,
         &bc.fixed_dofs,
         &bc.loads,
@@ -129,7 +139,7 @@ pub fn run_fe(
         bodies: mesh.body_names.clone(),
         solver: format!("{:?}", solution.solver),
         iterations: solution.iterations.clone(),
-        mesh_time_s: mesh_time.as_secs_f64(),
+        mesh_time_s: *mesh_time_s,
         assembly_time_s: assembly_time.as_secs_f64(),
         solve_time_s: solution.time.as_secs_f64(),
         total_time_s: total_time,
@@ -139,6 +149,32 @@ pub fn run_fe(
     write_results_csv(&out_dir.join("results.csv"), &model.units, &report.cases)?;
     progress.end();
     Ok(report)
+}
+
+/// One result row per load case of the solution `displacements` under `loads` on `mesh`:
+/// compliance c = f.u, strain energy, largest displacement, volume and k = c V.
+pub fn case_results(model: &FeModel, mesh: &TetMesh, loads: &[Vec<f64>], displacements: &[Vec<f64>], time_s: f64) -> Vec<CaseResult> {
+    let volume = mesh.volume();
+    model
+        .load_cases
+        .iter()
+        .zip(loads.iter().zip(displacements))
+        .map(|(case, (f, u))| {
+            let compliance: f64 = f.iter().zip(u).map(|(a, b)| a * b).sum();
+            CaseResult {
+                load_case: case.name.clone(),
+                elements: mesh.n_elements(),
+                dofs: u.len(),
+                volume,
+                compliance,
+                strain_energy: 0.5 * compliance,
+                max_displacement: u.chunks(3).map(|d| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()).fold(0.0, f64::max),
+                k: compliance * volume,
+                k_vf: model.design_volume.map(|vd| compliance * volume / vd),
+                time_s,
+            }
+        })
+        .collect()
 }
 
 /// The per-case VTU files and mesh.json, as enabled in the model's `[output]`.
