@@ -27,16 +27,19 @@ impl SpaceShape {
 
     /// Distance from `p` to the design space (0 inside).
     pub fn distance_outside(&self, p: DVec3) -> f64 {
-        match self {
-            SpaceShape::Box { min, max } => (*min - p).max(p - *max).max(DVec3::ZERO).length(),
-            SpaceShape::Surface(bvh) => {
-                if bvh.contains(p) {
-                    0.0
-                } else {
-                    bvh.closest_point(p).map_or(0.0, |h| h.distance_squared.sqrt())
-                }
-            }
-        }
+        self.outside_direction(p).0
+    }
+
+    /// Distance from `p` to the design space and the unit direction in which it grows (the
+    /// distance's gradient); (0, zero) inside.
+    pub fn outside_direction(&self, p: DVec3) -> (f64, DVec3) {
+        let nearest = match self {
+            SpaceShape::Box { min, max } => p.clamp(*min, *max),
+            SpaceShape::Surface(bvh) if !bvh.contains(p) => bvh.closest_point(p).map_or(p, |h| h.point),
+            SpaceShape::Surface(_) => p,
+        };
+        let d = p - nearest;
+        (d.length(), d.normalize_or_zero())
     }
 }
 

@@ -7,7 +7,9 @@
 //! `optimized/` with the edits file that reproduces it, and the `optimized` table rows.
 
 pub mod design;
+pub mod lbfgs;
 pub mod minimize;
+pub mod morph;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -34,12 +36,16 @@ use design::{CoarseFe, Designer, Measured, ParameterKind, Target};
 use minimize::{minimize, MinimizeOptions, Problem};
 
 /// The optimization method.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Method {
     /// argmin's Nelder-Mead on sigmoid-mapped variables in an augmented Lagrangian loop.
     #[default]
     #[serde(rename = "nelder-mead")]
     NelderMead,
+    /// argmin's L-BFGS with the adjoint compliance gradient on a morphed tet mesh (topology kept,
+    /// nodes moved; rebuilt as it goes), same augmented Lagrangian ([`lbfgs`]).
+    #[serde(rename = "lbfgs-morph")]
+    LbfgsMorph,
 }
 
 /// What is minimised.
@@ -321,10 +327,33 @@ impl StudyProblem<'_> {
 }
 
 /// The `objective` of k per load case against the proposal's `reference` k.
-fn objective_value(objective: Objective, k: &[f64], reference: &[f64]) -> f64 {
+pub(crate) fn objective_value(objective: Objective, k: &[f64], reference: &[f64]) -> f64 {
     match objective {
         Objective::SumK => k.iter().sum::<f64>() / reference.iter().sum::<f64>(),
         Objective::WorstRatio => k.iter().zip(reference).map(|(k, r)| k / r).fold(f64::NEG_INFINITY, f64::max),
+    }
+}
+
+/// Sharpness s of the smooth worst ratio (1/s) ln sum exp(s q_i) over the k ratios q_i: it
+/// exceeds the worst ratio by at most ln(cases) / s (0.0035 for two cases; exact for one).
+pub const SMOOTH_MAX_SHARPNESS: f64 = 200.0;
+
+/// The objective as a smooth function of k for gradient methods and its derivatives d/dk_i:
+/// the sum as it is, the worst ratio as a log-sum-exp of sharpness [`SMOOTH_MAX_SHARPNESS`].
+pub(crate) fn smooth_objective(objective: Objective, k: &[f64], reference: &[f64]) -> (f64, Vec<f64>) {
+    match objective {
+        Objective::SumK => {
+            let r: f64 = reference.iter().sum();
+            (k.iter().sum::<f64>() / r, vec![1.0 / r; k.len()])
+        }
+        Objective::WorstRatio => {
+            let s = SMOOTH_MAX_SHARPNESS;
+            let q: Vec<f64> = k.iter().zip(reference).map(|(k, r)| k / r).collect();
+            let top = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let e: Vec<f64> = q.iter().map(|q| (s * (q - top)).exp()).collect();
+            let sum: f64 = e.iter().sum();
+            (top + sum.ln() / s, e.iter().zip(reference).map(|(e, r)| e / sum / r).collect())
+        }
     }
 }
 
@@ -352,9 +381,28 @@ impl Problem for StudyProblem<'_> {
     }
 }
 
+/// What an optimization method found: the minimiser's result, the measurement and wall time of
+/// every evaluation (aligned with the history; `None` when it failed), why evaluations failed
+/// (history index, message) and the wall time of each morph model's build (L-BFGS only).
+#[derive(Debug, Clone, Default)]
+pub struct OptimizationRun {
+    pub found: minimize::Minimum,
+    pub measured: Vec<Option<(Measured, f64)>>,
+    pub failures: Vec<(usize, String)>,
+    pub rebuild_s: Vec<f64>,
+}
+
+impl OptimizationRun {
+    /// Evaluations used: every assemble and solve, and every morph model's build.
+    pub fn used(&self) -> usize {
+        self.found.history.len() + self.rebuild_s.len()
+    }
+}
+
 /// Timings of an optimization run (`optimization.json`; not part of the byte-identical outputs).
 #[derive(Debug, Clone, Serialize)]
 struct Timings {
+    method: Method,
     evaluations: usize,
     parallel_evaluations: usize,
     optimization_wall_s: f64,
@@ -362,9 +410,33 @@ struct Timings {
     /// Mean wall times of the stages of an evaluation: solid, union, FE, containment.
     mean_stage_s: [f64; 4],
     evaluation_s: Vec<f64>,
+    /// Evaluations whose FE surface was rebuilt by contouring (the remeshed one was refused).
+    contoured_evaluations: usize,
+    /// Wall time of each morph model's build (L-BFGS; each counts as an evaluation).
+    morph_rebuild_s: Vec<f64>,
     export_and_full_fe_s: f64,
     /// Failed evaluations and why.
     failures: Vec<(usize, String)>,
+}
+
+/// Nelder-Mead on the study's problem (each evaluation remeshes).
+fn nelder_mead(designer: &Designer, spec: &OptimizationSpec, reference_k: &[f64], volume_limit: Option<f64>, mut options: MinimizeOptions) -> OptimizationRun {
+    let problem = StudyProblem {
+        designer,
+        reference_k: reference_k.to_vec(),
+        objective: spec.objective,
+        outside_tolerance: spec.outside_tolerance,
+        volume_limit,
+        measured: Mutex::new(BTreeMap::new()),
+        failures: Mutex::new(BTreeMap::new()),
+    };
+    options.parallel = spec.parallel_evaluations;
+    let found = minimize(&problem, &options);
+    let measured = problem.measured.into_inner().unwrap_or_default();
+    let failed = problem.failures.into_inner().unwrap_or_default();
+    let failures = found.history.iter().enumerate().filter_map(|(i, e)| failed.get(&bits(&e.x)).map(|m| (i, m.clone()))).collect();
+    let measured = found.history.iter().map(|e| measured.get(&bits(&e.x)).cloned()).collect();
+    OptimizationRun { found, measured, failures, rebuild_s: Vec::new() }
 }
 
 /// Runs `[optimization]` (see the module docs) and returns its report part.
@@ -380,21 +452,28 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         let current = t.current(&context.reconstruction.base_cage, &context.options.solid, &context.options.edits)?;
         start.push(v.start.unwrap_or(current).clamp(v.min, v.max));
     }
-    let problem = StudyProblem {
-        designer: &designer,
-        reference_k,
-        objective: spec.objective,
-        outside_tolerance: spec.outside_tolerance,
-        volume_limit: spec.volume_at_most_proposal.then(|| context.proposal_part.signed_volume()),
-        measured: Mutex::new(BTreeMap::new()),
-        failures: Mutex::new(BTreeMap::new()),
+    let volume_limit = spec.volume_at_most_proposal.then(|| context.proposal_part.signed_volume());
+    let lower: Vec<f64> = spec.variables.iter().map(|v| v.min).collect();
+    let upper: Vec<f64> = spec.variables.iter().map(|v| v.max).collect();
+    let outcome = match spec.method {
+        Method::NelderMead => nelder_mead(&designer, spec, &reference_k, volume_limit, MinimizeOptions::new(lower, upper, start, spec.max_evaluations)),
+        Method::LbfgsMorph => {
+            let problem = lbfgs::MorphProblem {
+                designer: &designer,
+                space: context.space,
+                reference_k: &reference_k,
+                objective: spec.objective,
+                outside_tolerance: spec.outside_tolerance,
+                volume_limit,
+                lower,
+                upper,
+                max_evaluations: spec.max_evaluations,
+            };
+            lbfgs::minimize_morph(&problem, &start)?
+        }
     };
-    let lower = spec.variables.iter().map(|v| v.min).collect();
-    let upper = spec.variables.iter().map(|v| v.max).collect();
-    let mut options = MinimizeOptions::new(lower, upper, start, spec.max_evaluations);
-    options.parallel = spec.parallel_evaluations;
-    let found = minimize(&problem, &options);
-    progress.advance(found.history.len() as u64);
+    let found = &outcome.found;
+    progress.advance(outcome.used() as u64);
     progress.end();
     let wall = start_time.elapsed().as_secs_f64();
     let _ = std::fs::remove_dir_all(&scratch);
@@ -402,9 +481,6 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     if found.history.is_empty() {
         return Err(ExploreError::Input("optimization: the budget allows no evaluation".into()));
     }
-    let measured = problem.measured.into_inner().unwrap_or_default();
-    let failed = problem.failures.into_inner().unwrap_or_default();
-    let failures: Vec<(usize, String)> = found.history.iter().enumerate().filter_map(|(i, e)| failed.get(&bits(&e.x)).map(|m| (i, m.clone()))).collect();
     let cases: Vec<String> = context.proposal_rows().iter().map(|r| r.load_case.clone()).collect();
     let labels: Vec<String> = targets.iter().map(Target::label).collect();
     let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible", labels.join(","));
@@ -416,7 +492,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     for (i, e) in found.history.iter().enumerate() {
         let mut fields = vec![i.to_string(), e.outer.to_string()];
         fields.extend(e.x.iter().map(|&x| number(x)));
-        match (measured.get(&bits(&e.x)), &e.value) {
+        match (&outcome.measured[i], &e.value) {
             (Some((m, t)), Some((f, _))) => {
                 times.push(*t);
                 (0..4).for_each(|j| stages[j] += m.times[j]);
@@ -435,42 +511,68 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
 
     let best = &found.history[found.best];
     if best.value.is_none() {
-        let first = failures.first().map_or(String::new(), |(_, m): &(usize, String)| m.clone());
+        let first = outcome.failures.first().map_or(String::new(), |(_, m)| m.clone());
         return Err(ExploreError::Input(format!("optimization: every evaluation failed (the first: {first})")));
     }
     let export_start = Instant::now();
     progress.begin("optimized design", None);
     let (rows, solid) = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
     progress.end();
+    let contoured_evaluations = outcome.measured.iter().flatten().filter(|(m, _)| m.contoured).count();
     let timings = Timings {
+        method: spec.method,
         evaluations: found.history.len(),
         parallel_evaluations: spec.parallel_evaluations,
         optimization_wall_s: wall,
         mean_evaluation_s: times.iter().sum::<f64>() / times.len().max(1) as f64,
         mean_stage_s: stages.map(|s| s / times.len().max(1) as f64),
         evaluation_s: times,
+        contoured_evaluations,
+        morph_rebuild_s: outcome.rebuild_s.clone(),
         export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
-        failures,
+        failures: outcome.failures.clone(),
     };
     crate::report::write_json(&context.dir.join("optimization.json"), &timings)?;
 
     let mut md = String::new();
     let _ = writeln!(md, "\n## Optimization\n");
-    let _ = writeln!(
-        md,
-        "Nelder-Mead (argmin) on sigmoid-mapped variables with an augmented Lagrangian; objective {:?} (1 = the proposal), outside volume at most {:.2} % of V{}; {} evaluations (at most {}), {:.1} s wall, {:.1} s per evaluation (solid {:.2}, union {:.2}, FE {:.2}, containment {:.2} s).\n",
+    let constraints = format!(
+        "objective {:?} (1 = the proposal), outside volume at most {:.2} % of V{}",
         spec.objective,
         100.0 * spec.outside_tolerance,
-        if spec.volume_at_most_proposal { ", V at most the proposal's" } else { "" },
-        found.history.len(),
-        spec.max_evaluations,
-        wall,
-        timings.mean_evaluation_s,
-        timings.mean_stage_s[0],
-        timings.mean_stage_s[1],
-        timings.mean_stage_s[2],
-        timings.mean_stage_s[3]
+        if spec.volume_at_most_proposal { ", V at most the proposal's" } else { "" }
     );
+    match spec.method {
+        Method::NelderMead => {
+            let _ = writeln!(
+                md,
+                "Nelder-Mead (argmin) on sigmoid-mapped variables with an augmented Lagrangian; {constraints}; {} evaluations (at most {}), {:.1} s wall, {:.1} s per evaluation (solid {:.2}, union {:.2}, FE {:.2}, containment {:.2} s).\n",
+                found.history.len(),
+                spec.max_evaluations,
+                wall,
+                timings.mean_evaluation_s,
+                timings.mean_stage_s[0],
+                timings.mean_stage_s[1],
+                timings.mean_stage_s[2],
+                timings.mean_stage_s[3]
+            );
+        }
+        Method::LbfgsMorph => {
+            let _ = writeln!(
+                md,
+                "L-BFGS (argmin, More-Thuente line search) with the adjoint compliance gradient on morphed tet meshes (topology kept, nodes moved by the limit surface's parameter velocities, loads frozen), on sigmoid-mapped variables with an augmented Lagrangian; {constraints}{}; containment during the search by the first-order outside volume of the morphed boundary. {} morph models (built at the start and rebuilt when a run ended or a node moved {} element sizes; the `outer` column of `optimization.csv` is the morph model), {} evaluations on them (at most {} with the builds; the best is chosen among each model's first evaluation, on its freshly built mesh), {:.1} s wall, {:.2} s per evaluation, {:.1} s per build.\n",
+                if spec.objective == Objective::WorstRatio { format!(" (L-BFGS minimises its log-sum-exp of sharpness {SMOOTH_MAX_SHARPNESS})") } else { String::new() },
+                outcome.rebuild_s.len(),
+                lbfgs::REMESH_MOVE,
+                found.history.len(),
+                spec.max_evaluations,
+                wall,
+                timings.mean_evaluation_s,
+                outcome.rebuild_s.iter().sum::<f64>() / outcome.rebuild_s.len().max(1) as f64
+            );
+        }
+    }
+    let _ = writeln!(md, "{} of {} evaluations used a contoured FE surface (the remeshed one was refused).\n", contoured_evaluations, outcome.measured.iter().flatten().count());
     let _ = writeln!(md, "| variable | min | max | start | best |\n|---|---|---|---|---|");
     for ((v, label), (s, b)) in spec.variables.iter().zip(&labels).zip(found.history[0].x.iter().zip(&best.x)) {
         let _ = writeln!(md, "| {label} | {} | {} | {s:.4} | {b:.4} |", v.min, v.max);

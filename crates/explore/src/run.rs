@@ -10,7 +10,7 @@ use glam::DVec3;
 use medialcad_cage::CageSize;
 use medialcad_fem::output::CaseResult;
 use medialcad_fem::model::FeModel;
-use medialcad_fem::run::run_fe;
+use medialcad_fem::run::{mesh_model, solve_model, MeshedModel};
 use medialcad_fem::FemError;
 use medialcad_mesh::contour::contour_solid;
 use medialcad_mesh::check::RepairOptions;
@@ -220,27 +220,40 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     Ok(report)
 }
 
-/// FE of one part at the study's element size: the part is remeshed once to it (so that every
-/// part is meshed at the same resolution; isotropic remeshing keeps a clean closed surface free
-/// of crossings at any edge length) by [`RemeshOptions::for_tet_mesh`], curvature-adapted and
-/// volume-keeping, so that rounded rims keep their volume (the cantilever reconstruction lost
-/// 10.8 % at 1.5 mm uniformly, 0.9 % so) at about the uniform surface's tet count; then
-/// tet-meshed and solved; the results per load case, written into `out_dir`. With
-/// [`FeSurface::Contoured`] the part is contoured first (as below); a remeshed
-/// surface that TetGen or its input check refuses (the remesher leaves the input as it is
-/// around crossings it cannot avoid, such as a Boolean's slivers and pinches) is rebuilt by
-/// [`contour_solid`] at [`CONTOUR_SPACING`] of the element size, reduced to its largest piece
-/// and remeshed again; a surface TetGen still cannot mesh is an error naming the cause. How the
-/// surface was made, with its volumes, goes to `out_dir/remesh.txt` and [`PartFe::surface`].
+/// FE of one part at the study's element size: the part's FE surface and tet mesh by
+/// [`fe_mesh`], then assembled and solved; the results per load case, written into `out_dir`
+/// with the surface record in `out_dir/remesh.txt` (and [`PartFe::surface`]).
 pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: FeSurface, out_dir: &Path, progress: &dyn Progress) -> Result<PartFe, ExploreError> {
+    let meshed = fe_mesh(model, mesh, element_size, kind, progress)?;
+    let report = solve_model(model, &meshed.model, out_dir, progress).map_err(|e| match meshed.contoured {
+        true => ExploreError::Input(format!("{}the contoured FE surface failed: {e}", meshed.surface)),
+        false => e.into(),
+    })?;
+    write_text(&out_dir.join("remesh.txt"), &meshed.surface)?;
+    Ok(PartFe { cases: report.cases, surface: meshed.surface, contoured: meshed.contoured })
+}
+
+/// The FE surface and tet mesh of one part at the study's element size, with its fixtures and
+/// loads resolved: the part is remeshed once to the size (so that every part is meshed at the
+/// same resolution; isotropic remeshing keeps a clean closed surface free of crossings at any
+/// edge length) by [`RemeshOptions::for_tet_mesh`], curvature-adapted and volume-keeping, so
+/// that rounded rims keep their volume (the cantilever reconstruction lost 10.8 % at 1.5 mm
+/// uniformly, 0.9 % so) at about the uniform surface's tet count; then tet-meshed. With
+/// [`FeSurface::Contoured`] the part is contoured first (as below); a remeshed surface that
+/// TetGen or its input check refuses (the remesher leaves the input as it is around crossings it
+/// cannot avoid, such as a Boolean's slivers and pinches) is rebuilt by [`contour_solid`] at
+/// [`CONTOUR_SPACING`] of the element size, reduced to its largest piece and remeshed again; a
+/// surface TetGen still cannot mesh is an error naming the cause. How the surface was made, with
+/// its volumes, is [`FeMesh::surface`].
+pub(crate) fn fe_mesh(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: FeSurface, progress: &dyn Progress) -> Result<FeMesh, ExploreError> {
     let options = RemeshOptions::for_tet_mesh(element_size);
     let design = |surface: TriMesh| [("design".to_string(), surface)];
     let mut surface = String::new();
     if kind == FeSurface::Remeshed {
         let remeshed = isotropic_remesh(mesh, &options)?;
         let _ = writeln!(surface, "FE surface {}", remeshed.volume);
-        match run_fe(model, &design(remeshed.mesh), out_dir, progress) {
-            Ok(report) => return finish_part_fe(out_dir, report, surface),
+        match mesh_model(model, &design(remeshed.mesh), progress) {
+            Ok(meshed) => return Ok(FeMesh { model: meshed, surface, contoured: false }),
             Err(FemError::Meshing(why)) => {
                 let _ = write!(surface, "not used (tet meshing failed: {why}); ");
             }
@@ -269,14 +282,18 @@ pub(crate) fn part_fe(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: 
         let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
     }
     let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
-    let report = run_fe(model, &design(remeshed.mesh), out_dir, progress).map_err(|e| context(e.to_string()))?;
-    finish_part_fe(out_dir, report, surface)
+    let meshed = mesh_model(model, &design(remeshed.mesh), progress).map_err(|e| context(e.to_string()))?;
+    Ok(FeMesh { model: meshed, surface, contoured: true })
 }
 
-/// [`part_fe`]'s result, its surface record written to `out_dir/remesh.txt`.
-fn finish_part_fe(out_dir: &Path, report: medialcad_fem::run::FeReport, surface: String) -> Result<PartFe, ExploreError> {
-    write_text(&out_dir.join("remesh.txt"), &surface)?;
-    Ok(PartFe { cases: report.cases, surface })
+/// A part's FE mesh from [`fe_mesh`].
+pub(crate) struct FeMesh {
+    /// The tet mesh (one body, "design") with its frozen fixtures and loads.
+    pub model: MeshedModel,
+    /// How the FE surface was made, with its volumes (the text of `remesh.txt`).
+    pub surface: String,
+    /// Whether the surface was rebuilt by contouring (asked for, or the remeshed one refused).
+    pub contoured: bool,
 }
 
 /// Lattice spacing of a contoured FE surface, as a fraction of the element size: the rounding of
@@ -296,6 +313,8 @@ pub(crate) struct PartFe {
     pub cases: Vec<CaseResult>,
     /// How the FE surface was made, with its volumes (the text of `remesh.txt`).
     pub surface: String,
+    /// Whether the FE surface was rebuilt by contouring.
+    pub contoured: bool,
 }
 
 /// Fixed-format number for the CSV (10 significant digits), so reruns are byte-identical.

@@ -167,6 +167,8 @@ pub struct Measured {
     /// Wall times in seconds: solid (edits, dilation, limit surface), union with the non-design
     /// bodies, FE (remeshing, tet meshing, assembly, solution), containment.
     pub times: [f64; 4],
+    /// Whether the FE surface was rebuilt by contouring (the remeshed one was refused).
+    pub contoured: bool,
 }
 
 /// Builds and measures designs of one study: the fixed cage (computed once), the study's solid
@@ -222,7 +224,8 @@ impl Designer<'_> {
         let fe = start.elapsed().as_secs_f64() - union;
         let contained = containment(&part.union, self.space, self.containment_samples);
         let times = [0.0, union, fe, start.elapsed().as_secs_f64() - union - fe];
-        Ok(Measured { cases: run?.cases, containment: contained, volume: part.union.signed_volume(), times })
+        let run = run?;
+        Ok(Measured { cases: run.cases, containment: contained, volume: part.union.signed_volume(), times, contoured: run.contoured })
     }
 
     /// Builds and measures the design `values`.

@@ -44,6 +44,11 @@ pub struct MinimizeOptions {
 }
 
 impl MinimizeOptions {
+    /// The sigmoid map of the bounds.
+    pub fn map(&self) -> SigmoidMap<'_> {
+        SigmoidMap { lower: &self.lower, upper: &self.upper }
+    }
+
     /// Defaults for the given bounds and start.
     pub fn new(lower: Vec<f64>, upper: Vec<f64>, start: Vec<f64>, max_evaluations: usize) -> Self {
         MinimizeOptions {
@@ -58,6 +63,94 @@ impl MinimizeOptions {
             sd_tolerance: 1e-5,
             resolution: 1e-6,
         }
+    }
+}
+
+/// Bounded variables x in (lower, upper) as sigmoids of free variables z:
+/// x = lower + (upper - lower) / (1 + exp(-z)).
+#[derive(Debug, Clone, Copy)]
+pub struct SigmoidMap<'a> {
+    pub lower: &'a [f64],
+    pub upper: &'a [f64],
+}
+
+impl SigmoidMap<'_> {
+    /// x of z.
+    pub fn x_of(&self, z: &[f64]) -> Vec<f64> {
+        (0..z.len()).map(|i| self.lower[i] + (self.upper[i] - self.lower[i]) / (1.0 + (-z[i]).exp())).collect()
+    }
+
+    /// dx_i/dz_i at z (the chain rule of a gradient in x).
+    pub fn dx_dz(&self, z: &[f64]) -> Vec<f64> {
+        (0..z.len())
+            .map(|i| {
+                let s = 1.0 / (1.0 + (-z[i]).exp());
+                (self.upper[i] - self.lower[i]) * s * (1.0 - s)
+            })
+            .collect()
+    }
+
+    /// z of x, x clamped to 1 %..99 % of each range first so that z stays finite.
+    pub fn z_of(&self, x: &[f64]) -> Vec<f64> {
+        (0..x.len())
+            .map(|i| {
+                let t = ((x[i] - self.lower[i]) / (self.upper[i] - self.lower[i])).clamp(0.01, 0.99);
+                (t / (1.0 - t)).ln()
+            })
+            .collect()
+    }
+}
+
+/// The Powell-Hestenes-Rockafellar augmented Lagrangian of inequality constraints g_j <= 0
+/// (Nocedal and Wright 2006, section 17.4): merit f + rho/2 sum (max(0, g_j + l_j/rho)^2 -
+/// (l_j/rho)^2), multipliers l_j >= 0 and penalty rho, updated after each outer iteration.
+#[derive(Debug, Clone)]
+pub struct AugmentedLagrangian {
+    pub multipliers: Vec<f64>,
+    pub penalty: f64,
+    last_violation: f64,
+}
+
+impl AugmentedLagrangian {
+    /// No multipliers yet, penalty `penalty`.
+    pub fn new(penalty: f64) -> Self {
+        AugmentedLagrangian { multipliers: Vec::new(), penalty, last_violation: f64::INFINITY }
+    }
+
+    fn multiplier(&self, j: usize) -> f64 {
+        self.multipliers.get(j).copied().unwrap_or(0.0)
+    }
+
+    /// The merit of objective `f` and constraints `g`.
+    pub fn merit(&self, f: f64, g: &[f64]) -> f64 {
+        let rho = self.penalty;
+        let terms: f64 = g
+            .iter()
+            .enumerate()
+            .map(|(j, &g)| {
+                let l = self.multiplier(j);
+                ((g + l / rho).max(0.0).powi(2) - (l / rho).powi(2)) * rho / 2.0
+            })
+            .sum();
+        f + terms
+    }
+
+    /// d merit / d g_j = max(0, l_j + rho g_j): the merit's gradient is grad f + sum_j of these
+    /// times grad g_j.
+    pub fn constraint_weights(&self, g: &[f64]) -> Vec<f64> {
+        g.iter().enumerate().map(|(j, &g)| (self.multiplier(j) + self.penalty * g).max(0.0)).collect()
+    }
+
+    /// The update after an outer iteration ending at constraints `g`: l_j = max(0, l_j + rho
+    /// g_j), and rho ten times larger when the violation fell by less than a factor of 4.
+    pub fn update(&mut self, g: &[f64]) {
+        let weights = self.constraint_weights(g);
+        self.multipliers = weights;
+        let violation = g.iter().fold(0.0, |m: f64, &v| m.max(v));
+        if violation > 0.25 * self.last_violation {
+            self.penalty *= 10.0;
+        }
+        self.last_violation = violation;
     }
 }
 
@@ -80,7 +173,7 @@ impl Evaluation {
 }
 
 /// What [`minimize`] found.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct Minimum {
     /// Every distinct evaluation in order (the rows of the convergence table).
     pub history: Vec<Evaluation>,
@@ -127,18 +220,11 @@ impl<P: Problem> Search<'_, P> {
     }
 
     fn x_of(&self, z: &[f64]) -> Vec<f64> {
-        let o = self.options;
-        (0..z.len()).map(|i| o.lower[i] + (o.upper[i] - o.lower[i]) / (1.0 + (-z[i]).exp())).collect()
+        self.options.map().x_of(z)
     }
 
     fn z_of(&self, x: &[f64]) -> Vec<f64> {
-        let o = self.options;
-        (0..x.len())
-            .map(|i| {
-                let t = ((x[i] - o.lower[i]) / (o.upper[i] - o.lower[i])).clamp(0.01, 0.99);
-                (t / (1.0 - t)).ln()
-            })
-            .collect()
+        self.options.map().z_of(x)
     }
 
     fn evaluations(&self) -> usize {
@@ -188,8 +274,7 @@ impl<P: Problem> Search<'_, P> {
 /// The augmented Lagrangian of one outer iteration as an argmin cost over the sigmoid preimage.
 struct Merit<'s, 'a, P: Problem> {
     search: &'s Search<'a, P>,
-    multipliers: Vec<f64>,
-    penalty: f64,
+    lagrangian: AugmentedLagrangian,
     outer: usize,
     /// Evaluation count at which this outer iteration stops.
     limit: usize,
@@ -197,17 +282,7 @@ struct Merit<'s, 'a, P: Problem> {
 
 impl<P: Problem> Merit<'_, '_, P> {
     fn of(&self, e: &Evaluation) -> f64 {
-        let Some((f, g)) = &e.value else { return FAILED_MERIT };
-        let rho = self.penalty;
-        let terms: f64 = g
-            .iter()
-            .enumerate()
-            .map(|(j, &g)| {
-                let l = self.multipliers.get(j).copied().unwrap_or(0.0);
-                ((g + l / rho).max(0.0).powi(2) - (l / rho).powi(2)) * rho / 2.0
-            })
-            .sum();
-        f + terms
+        e.value.as_ref().map_or(FAILED_MERIT, |(f, g)| self.lagrangian.merit(*f, g))
     }
 }
 
@@ -227,9 +302,7 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
     let search = Search { problem, options, cache: Mutex::new(BTreeMap::new()), history: Mutex::new(Vec::new()) };
     let n = options.start.len();
     let mut z = search.z_of(&options.start);
-    let mut multipliers: Vec<f64> = Vec::new();
-    let mut penalty = options.penalty;
-    let mut last_violation = f64::INFINITY;
+    let mut lagrangian = AugmentedLagrangian::new(options.penalty);
     for outer in 0..options.outer_iterations {
         let step = options.initial_step / (outer + 1) as f64;
         let simplex: Vec<Vec<f64>> = std::iter::once(z.clone())
@@ -246,12 +319,12 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
         let first_new = search.evaluations();
         let share = (options.max_evaluations - first_new) / (options.outer_iterations - outer);
         let limit = first_new + share.max(2 * (n + 1));
-        let merit = Merit { search: &search, multipliers: multipliers.clone(), penalty, outer, limit };
+        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit };
         let solver = NelderMead::new(simplex.clone()).with_sd_tolerance(options.sd_tolerance);
         let Ok(solver) = solver else { break };
         let run = Executor::new(merit, solver).configure(|s| s.max_iters(1000)).run();
         // The point this outer iteration ends on: the lowest merit among its evaluations.
-        let merit = Merit { search: &search, multipliers: multipliers.clone(), penalty, outer, limit };
+        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit };
         let history = search.history.lock().map(|h| h.clone()).unwrap_or_default();
         let candidates = indices.iter().copied().chain(first_new..history.len());
         let Some(end) = candidates.min_by(|&a, &b| merit.of(&history[a]).partial_cmp(&merit.of(&history[b])).unwrap_or(std::cmp::Ordering::Equal))
@@ -260,20 +333,12 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
         };
         z = search.z_of(&history[end].x);
         let Some((_, g)) = &history[end].value else { break };
-        multipliers.resize(g.len(), 0.0);
-        for (l, &g) in multipliers.iter_mut().zip(g) {
-            *l = (*l + penalty * g).max(0.0);
-        }
-        let violation = history[end].violation();
-        if violation > 0.25 * last_violation {
-            penalty *= 10.0;
-        }
-        last_violation = violation;
+        lagrangian.update(g);
         if run.is_err() && search.evaluations() + n + 1 > options.max_evaluations {
             break;
         }
     }
     let history = search.history.into_inner().unwrap_or_default();
     let best = best_index(&history).unwrap_or(0);
-    Minimum { history, best, multipliers }
+    Minimum { history, best, multipliers: lagrangian.multipliers }
 }
