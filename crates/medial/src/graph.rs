@@ -206,7 +206,10 @@ where
         offsets[v + 1] = offsets[v] + local.iter().map(|(o, _)| o[v + 1] - o[v]).sum::<usize>();
     }
     let mut keys = vec![T::default(); offsets[n]];
-    let ranges: Vec<usize> = (0..n.div_ceil(ROW_CHUNK)).map(|r| r * ROW_CHUNK).chain([n]).collect();
+    // At most ROW_CHUNK buckets per gathered range, and at least 64 ranges when there are as
+    // many buckets (a few thousand buckets of a radix digit are gathered in parallel too).
+    let per_range = n.div_ceil(64).clamp(1, ROW_CHUNK);
+    let ranges: Vec<usize> = (0..n.div_ceil(per_range)).map(|r| r * per_range).chain([n]).collect();
     let bounds: Vec<usize> = ranges.iter().map(|&v| offsets[v]).collect();
     split_rows_mut(&mut keys, &bounds).into_par_iter().zip(ranges.par_windows(2)).for_each(|(out, rows)| {
         let mut at = 0;
@@ -221,10 +224,17 @@ where
     (offsets, keys)
 }
 
-/// Bits per digit of [`radix_sort_by_key`] (2048 counters per digit).
+/// Bits per digit of [`radix_sort_by_key`] (2048 counters per digit), also the top digit that
+/// [`par_radix_sort_by_key`] splits on.
 const RADIX_BITS: u32 = 11;
+/// Bits per digit inside the buckets of [`par_radix_sort_by_key`] (a thousand or so items each).
+const BUCKET_RADIX_BITS: u32 = 8;
 /// Below this many items [`radix_sort_by_key`] uses the (stable) comparison sort.
 const RADIX_MIN: usize = 4096;
+/// Below this many items a bucket of [`par_radix_sort_by_key`] uses the comparison sort.
+const BUCKET_RADIX_MIN: usize = 256;
+/// Below this many items [`par_radix_sort_by_key`] sorts in one piece.
+const PAR_RADIX_MIN: usize = 1 << 17;
 
 /// Stable LSD radix sort (Knuth, TAOCP vol. 3, 5.2.5, radix sorting by least significant digit
 /// first) of `items` by the `u64` `key`: one pass counts all 11-bit digits, then one scatter
@@ -237,16 +247,26 @@ pub(crate) fn radix_sort_by_key<T: Copy + Default>(items: &mut Vec<T>, key: impl
         return;
     }
     let top = items.iter().map(&key).max().unwrap_or(0);
-    let digits = (u64::BITS - top.leading_zeros()).div_ceil(RADIX_BITS) as usize;
-    let mask = (1u64 << RADIX_BITS) - 1;
-    let mut counts = vec![[0usize; 1 << RADIX_BITS]; digits];
+    let mut buffer = vec![T::default(); items.len()];
+    if lsd_radix(items, &mut buffer, &key, u64::BITS - top.leading_zeros(), RADIX_BITS) {
+        std::mem::swap(items, &mut buffer);
+    }
+}
+
+/// The LSD passes of [`radix_sort_by_key`] over the `digit`-bit digits of the key's lowest
+/// `bits` bits, alternating between `items` and `buffer` (of equal length); returns true when
+/// the sorted items end in `buffer`.
+fn lsd_radix<T: Copy>(items: &mut [T], buffer: &mut [T], key: &impl Fn(&T) -> u64, bits: u32, digit: u32) -> bool {
+    let digits = bits.div_ceil(digit) as usize;
+    let mask = (1u64 << digit) - 1;
+    let mut counts = vec![vec![0usize; 1 << digit]; digits];
     for t in items.iter() {
         let k = key(t);
         for (d, c) in counts.iter_mut().enumerate() {
-            c[((k >> (d as u32 * RADIX_BITS)) & mask) as usize] += 1;
+            c[((k >> (d as u32 * digit)) & mask) as usize] += 1;
         }
     }
-    let mut buffer = vec![T::default(); items.len()];
+    let mut in_buffer = false;
     for (d, c) in counts.iter_mut().enumerate() {
         // A digit that all keys share leaves the order as it is.
         if c.contains(&items.len()) {
@@ -256,14 +276,47 @@ pub(crate) fn radix_sort_by_key<T: Copy + Default>(items: &mut Vec<T>, key: impl
         for slot in c.iter_mut() {
             (*slot, at) = (at, at + *slot);
         }
-        let shift = d as u32 * RADIX_BITS;
-        for t in items.iter() {
+        let shift = d as u32 * digit;
+        let (src, dst): (&[T], &mut [T]) = if in_buffer { (buffer, items) } else { (items, buffer) };
+        for t in src {
             let slot = &mut c[((key(t) >> shift) & mask) as usize];
-            buffer[*slot] = *t;
+            dst[*slot] = *t;
             *slot += 1;
         }
-        std::mem::swap(items, &mut buffer);
+        in_buffer = !in_buffer;
     }
+    in_buffer
+}
+
+/// Parallel stable radix sort (most significant digit first, then least): `items` are split by
+/// the top 11-bit digit of their `key` with the parallel, stable [`counting_sort`], then each
+/// bucket is sorted on the lower bits by LSD passes ([`lsd_radix`], 8-bit digits), the buckets
+/// in parallel. Returns the bucket offsets and the sorted items (the order of `sort_by_key`);
+/// equal keys always share a bucket, so callers may walk the buckets in parallel. Small inputs
+/// are sorted in one piece (one bucket).
+pub(crate) fn par_radix_sort_by_key<T>(items: &[T], key: impl Fn(&T) -> u64 + Sync) -> (Vec<usize>, Vec<T>)
+where
+    T: Copy + Default + Send + Sync,
+{
+    let top = items.par_iter().map(&key).max().unwrap_or(0);
+    let shift = (u64::BITS - top.leading_zeros()).saturating_sub(RADIX_BITS);
+    if items.len() < PAR_RADIX_MIN || shift == 0 {
+        let mut sorted = items.to_vec();
+        radix_sort_by_key(&mut sorted, key);
+        return (vec![0, sorted.len()], sorted);
+    }
+    let (offsets, mut sorted) = counting_sort(1 << RADIX_BITS, items.len(), |i| [((key(&items[i]) >> shift) as u32, items[i])]);
+    split_rows_mut(&mut sorted, &offsets).into_par_iter().for_each(|bucket| {
+        if bucket.len() < BUCKET_RADIX_MIN {
+            bucket.sort_by_key(&key);
+        } else {
+            let mut buffer = bucket.to_vec();
+            if lsd_radix(bucket, &mut buffer, &key, shift, BUCKET_RADIX_BITS) {
+                bucket.copy_from_slice(&buffer);
+            }
+        }
+    });
+    (offsets, sorted)
 }
 
 /// Sorts `(bucket, key)` items by bucket, then by key: a [`counting_sort`] on the bucket (a
@@ -327,6 +380,32 @@ mod tests {
         let mut expected = items;
         expected.sort_by_key(|t| t.0);
         assert_eq!(sorted, expected);
+    }
+
+    #[test]
+    fn parallel_radix_sort_is_the_stable_sort() {
+        let mut rng = medialcad_mesh::geometry::SplitMix64::new(13);
+        // Above the one-piece size; keys over 40 bits with repeats, a dense top digit and
+        // buckets both above and below the bucket comparison-sort size.
+        let items: Vec<(u64, u32)> = (0..3 * PAR_RADIX_MIN as u32)
+            .map(|i| {
+                let top = if i % 7 == 0 { 5 } else { (rng.next_f64() * 2047.0) as u64 };
+                (top << 30 | (rng.next_f64() * 4e5) as u64, i)
+            })
+            .collect();
+        let (offsets, sorted) = par_radix_sort_by_key(&items, |t| t.0);
+        let mut expected = items;
+        expected.sort_by_key(|t| t.0);
+        assert_eq!(sorted, expected);
+        assert!(offsets.windows(2).any(|w| w[1] - w[0] > BUCKET_RADIX_MIN) && offsets.windows(2).any(|w| w[1] > w[0] && w[1] - w[0] < BUCKET_RADIX_MIN));
+        // Equal keys share a bucket.
+        for w in offsets.windows(2).filter(|w| w[0] > 0 && w[0] < sorted.len()) {
+            assert_ne!(sorted[w[0] - 1].0, sorted[w[0]].0);
+        }
+        let small: Vec<(u64, u32)> = expected[..1000].iter().rev().copied().collect();
+        let (offsets, sorted) = par_radix_sort_by_key(&small, |t| t.0);
+        assert_eq!(offsets, vec![0, 1000]);
+        assert!(sorted.windows(2).all(|w| w[0].0 <= w[1].0));
     }
 
     #[test]

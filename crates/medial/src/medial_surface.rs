@@ -113,7 +113,7 @@ fn dual_face(
 /// smallest tetrahedron and then by the edge's index in it. One parallel pass over the
 /// Delaunay edges `(a, b)`, `a < b`, from the graph rows: the cheap length test first, then
 /// whether a tetrahedron of `a` that is not inside contains `b` (marked once per `a`), then the
-/// walk of [`dual_face`]; the selected faces are then put in order by a sort of unique keys.
+/// walk of [`dual_face`]; the selected faces are then put in order by a radix sort of unique keys.
 pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Adjacency {
     let cos_min = criteria.min_separation_angle.cos();
     type Found = (Vec<(u64, u32, u32)>, Vec<u32>);
@@ -156,12 +156,12 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
         )
         .map(|(_, found)| found)
         .collect();
-    let mut order: Vec<(u64, usize, u32, u32)> = parts
+    let found: Vec<(u64, usize, u32, u32)> = parts
         .par_iter()
         .enumerate()
         .flat_map_iter(|(p, (keys, _))| keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
-    order.par_sort_unstable_by_key(|o| o.0);
+    let order = crate::graph::par_radix_sort_by_key(&found, |o| o.0).1;
     let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].1[start as usize..(start + len) as usize]).collect();
     Adjacency::from_rows(&rows)
 }

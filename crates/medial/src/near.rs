@@ -11,7 +11,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::graph::{radix_sort_by_key, Adjacency};
+use crate::graph::{bucket_sort, par_radix_sort_by_key, Adjacency};
 
 /// Points per sweep chunk (each chunk starts with four binary searches).
 const CHUNK: usize = 4096;
@@ -53,9 +53,9 @@ impl CellGrid {
         let size = size.max((hi - lo).max_element() / f64::from(MAX_CELL));
         let mut grid = Self { lo, size, top: [0; 3], sorted: Vec::new(), keys: Vec::new(), at: Vec::new() };
         grid.top = grid.cell(hi);
-        grid.sorted = points.par_iter().enumerate().map(|(i, &p)| (grid.key(p), i as u32)).collect();
+        let unsorted: Vec<(u64, u32)> = points.par_iter().enumerate().map(|(i, &p)| (grid.key(p), i as u32)).collect();
         // Stable by key from index order: sorted by (key, index).
-        radix_sort_by_key(&mut grid.sorted, |e| e.0);
+        grid.sorted = par_radix_sort_by_key(&unsorted, |e| e.0).1;
         grid.keys = grid.sorted.par_iter().map(|e| e.0).collect();
         grid.at = grid.sorted.par_iter().map(|e| points[e.1 as usize]).collect();
         Some(grid)
@@ -144,7 +144,7 @@ pub fn pairs_within(points: &[DVec3], radius: f64) -> Adjacency {
     // Each pair is found once, from the point whose cell comes first (or, in one cell, from the
     // one sorted first): the sweep looks at the rest of its own cell and the 13 cells after it
     // in cell order (x + 1 in its own row; rows (z, y + 1), (z + 1, y - 1..=y + 1)).
-    let mut pairs: Vec<(u32, u32)> = (0..n.div_ceil(CHUNK))
+    let pairs: Vec<(u32, u32)> = (0..n.div_ceil(CHUNK))
         .into_par_iter()
         .flat_map_iter(|c| {
             let mut found = Vec::new();
@@ -181,15 +181,7 @@ pub fn pairs_within(points: &[DVec3], radius: f64) -> Adjacency {
             found
         })
         .collect();
-    radix_sort_by_key(&mut pairs, |&(i, j)| (u64::from(i) << 32) | u64::from(j));
-    let mut offsets = vec![0usize; n + 1];
-    for &(i, _) in &pairs {
-        offsets[i as usize + 1] += 1;
-    }
-    for i in 0..n {
-        offsets[i + 1] += offsets[i];
-    }
-    let ends: Vec<u32> = pairs.into_iter().map(|(_, j)| j).collect();
+    let (offsets, ends) = bucket_sort(n, &pairs);
     Adjacency::from_parts(offsets, ends)
 }
 

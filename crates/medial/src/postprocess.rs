@@ -19,33 +19,23 @@ use crate::types::{add_isolated_edges, MedialMesh};
 const MAX_TURN_COS: f64 = -0.5;
 
 /// Smoothing neighbours: all edge neighbours, except along feature curves (see module docs);
-/// `counts[k]`: the number of faces of edge `k`. One pass over the feature edges finds each
-/// vertex's feature neighbours (the two of a curve vertex suffice for its turn test), then one
-/// [`counting_sort`] over the sorted edges keeps, per row, the edges its vertex smooths along
-/// (ascending, as [`Adjacency::from_sorted_edges`] would give them).
+/// `counts[k]`: the number of faces of edge `k`. The adjacency of the feature edges
+/// ([`Adjacency::from_sorted_edges`], parallel) gives each vertex's feature neighbours (two for
+/// a curve vertex, whose turn they decide), then a [`counting_sort`] over the sorted edges keeps,
+/// per row, the edges its vertex smooths along (ascending, as `from_sorted_edges` gives them).
 fn smoothing_neighbours(mesh: &MedialMesh, counts: &[u32]) -> Adjacency {
     let n = mesh.len();
-    let mut degree = vec![0u32; n];
-    let mut ends = vec![[0u32; 2]; n];
-    for (k, &[a, b]) in mesh.edges.iter().enumerate() {
-        if counts[k] != 2 {
-            for (v, w) in [(a, b), (b, a)] {
-                let d = &mut degree[v as usize];
-                if *d < 2 {
-                    ends[v as usize][*d as usize] = w;
-                }
-                *d += 1;
-            }
-        }
-    }
+    let feature: Vec<[u32; 2]> = mesh.edges.par_iter().zip(counts).filter(|&(_, &c)| c != 2).map(|(&e, _)| e).collect();
+    let ends = Adjacency::from_sorted_edges(n, &feature);
     let c = &mesh.centres;
     // Per vertex: smoothed along all edges (0), along its straight feature curve (1), fixed (2).
     let mode: Vec<u8> = (0..n)
         .into_par_iter()
-        .map(|v| match degree[v] {
-            0 => 0,
-            2 => {
-                let (d0, d1) = (c[ends[v][0] as usize] - c[v], c[ends[v][1] as usize] - c[v]);
+        .with_min_len(1024)
+        .map(|v| match ends.neighbours(v) {
+            [] => 0,
+            &[e0, e1] => {
+                let (d0, d1) = (c[e0 as usize] - c[v], c[e1 as usize] - c[v]);
                 if d0.dot(d1) <= MAX_TURN_COS * d0.length() * d1.length() { 1 } else { 2 }
             }
             _ => 2,
@@ -97,20 +87,21 @@ fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize, Vec<boo
     (cluster, count as usize, merged)
 }
 
-/// Per cluster, the sorted union of the touching samples (rows of `touching`) of its vertices.
+/// Per cluster, the sorted union of the touching samples (rows of `touching`, sorted and
+/// unique) of its vertices; a cluster of one vertex copies its row.
 fn merge_touching(touching: &Adjacency, cluster: &[u32], count: usize) -> Vec<Vec<u32>> {
     let members = Adjacency::from_cells(count, &cluster.iter().map(|&c| [c]).collect::<Vec<_>>());
     (0..count)
         .into_par_iter()
-        .map(|c| {
-            let mut t: Vec<u32> = members
-                .neighbours(c)
-                .iter()
-                .flat_map(|&i| touching.neighbours(i as usize).iter().copied())
-                .collect();
-            t.sort_unstable();
-            t.dedup();
-            t
+        .with_min_len(256)
+        .map(|c| match members.neighbours(c) {
+            &[i] => touching.neighbours(i as usize).to_vec(),
+            rows => {
+                let mut t: Vec<u32> = rows.iter().flat_map(|&i| touching.neighbours(i as usize).iter().copied()).collect();
+                t.sort_unstable();
+                t.dedup();
+                t
+            }
         })
         .collect()
 }
@@ -163,7 +154,7 @@ fn remap_edges(edges: &[[u32; 2]], cluster: &[u32], merged: &[bool]) -> Vec<[u32
 }
 
 /// Smooths `mesh` (faces: distinct, non-degenerate vertex triples, as those of a Voronoi
-/// subcomplex; its vertex `i` touching the samples of row `i` of `touching`; `mesh.touching`
+/// subcomplex; its vertex `i` touching the samples of row `i` of `touching`, ascending and unique; `mesh.touching`
 /// is not read; `face_counts[k]`: the faces of edge `k`, see
 /// [`crate::types::edges_and_face_counts`]) for `iterations` (paper: 5), merges vertices closer than `merge_distance`
 /// (paper: 25 % of the input's mean edge length) into their centroid, drops degenerate and

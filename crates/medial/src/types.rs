@@ -42,30 +42,40 @@ pub fn edges_with_isolated(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> Vec<[u32; 
 /// [`edges_with_isolated`] and, per edge, the number of faces that use it (0 for an `extra`
 /// edge no face has; 1 on rims, 3 or more on junction seams). Each edge slot becomes one `u64`
 /// (smaller end, larger end, face flag, packed to the bits the indices need), the slots are
-/// radix-sorted ([`crate::graph::radix_sort_by_key`]), and equal runs give the edge and its face
-/// count. Vertex indices must be below 2^31 (both ends and the flag fit in 64 bits).
+/// radix-sorted in parallel ([`crate::graph::par_radix_sort_by_key`]), and equal runs give the
+/// edge and its face count, counted and then written per bucket of the sort in parallel (equal
+/// slots share a bucket). Vertex indices must be below 2^31 (both ends and the flag fit in 64 bits).
 pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u32; 2]>, Vec<u32>) {
-    let top = faces.iter().flatten().chain(extra.iter().flatten()).copied().max().unwrap_or(0);
-    // Larger end and face flag below `shift`, smaller end above; self-loops are dropped.
+    let top = faces.par_iter().map(|f| f[0].max(f[1]).max(f[2])).chain(extra.par_iter().map(|e| e[0].max(e[1]))).max().unwrap_or(0);
+    // Larger end and face flag below `shift`, smaller end above; a self-loop becomes 0, which no
+    // edge is (its larger end is above 0), so self-loops sort first and are skipped.
     let shift = u64::BITS - u64::from(top).leading_zeros() + 1;
-    let slot = |[a, b]: [u32; 2], face: bool| (a != b).then(|| (u64::from(a.min(b)) << shift) | (u64::from(a.max(b)) << 1) | u64::from(face));
-    let mut slots: Vec<u64> = Vec::with_capacity(3 * faces.len() + extra.len());
-    slots.extend(faces.iter().flat_map(|f| (0..3).filter_map(move |k| slot([f[k], f[(k + 1) % 3]], true))));
-    slots.extend(extra.iter().filter_map(|&e| slot(e, false)));
-    crate::graph::radix_sort_by_key(&mut slots, |&k| k);
-    let (mut edges, mut counts): (Vec<[u32; 2]>, Vec<u32>) = (Vec::new(), Vec::new());
-    let mut last = None;
-    for &k in &slots {
-        let edge = k >> 1;
-        if last != Some(edge) {
-            last = Some(edge);
-            edges.push([(k >> shift) as u32, (edge & ((1 << (shift - 1)) - 1)) as u32]);
-            counts.push(0);
+    let slot = |[a, b]: [u32; 2], face: bool| if a == b { 0 } else { (u64::from(a.min(b)) << shift) | (u64::from(a.max(b)) << 1) | u64::from(face) };
+    let mut slots = vec![0u64; 3 * faces.len() + extra.len()];
+    let (face_slots, extra_slots) = slots.split_at_mut(3 * faces.len());
+    face_slots.par_chunks_mut(3).zip(faces).with_min_len(1024).for_each(|(out, f)| {
+        for k in 0..3 {
+            out[k] = slot([f[k], f[(k + 1) % 3]], true);
         }
-        if let Some(c) = counts.last_mut() {
-            *c += (k & 1) as u32;
-        }
+    });
+    extra_slots.par_iter_mut().zip(extra).with_min_len(1024).for_each(|(out, &e)| *out = slot(e, false));
+    let (buckets, slots) = crate::graph::par_radix_sort_by_key(&slots, |&k| k);
+    let runs = |b: &[usize]| slots[b[0]..b[1]].chunk_by(|x, y| x >> 1 == y >> 1).filter(|run| run[0] != 0);
+    let mut offsets = vec![0];
+    for len in buckets.par_windows(2).map(|b| runs(b).count()).collect::<Vec<_>>() {
+        offsets.push(offsets[offsets.len() - 1] + len);
     }
+    let total = offsets[offsets.len() - 1];
+    let (mut edges, mut counts) = (vec![[0u32; 2]; total], vec![0u32; total]);
+    split_rows_mut(&mut edges, &offsets).into_par_iter().zip(split_rows_mut(&mut counts, &offsets)).zip(buckets.par_windows(2)).for_each(
+        |((edges, counts), b)| {
+            for ((e, c), run) in edges.iter_mut().zip(counts.iter_mut()).zip(runs(b)) {
+                let k = run[0];
+                *e = [(k >> shift) as u32, ((k >> 1) & ((1 << (shift - 1)) - 1)) as u32];
+                *c = run.iter().map(|&k| (k & 1) as u32).sum();
+            }
+        },
+    );
     (edges, counts)
 }
 
@@ -80,8 +90,10 @@ const MERGE_PIECE: usize = 65536;
 /// and written straight into its place in the result (found by counting, per piece, the extra
 /// edges already present).
 pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
-    let mut extra: Vec<[u32; 2]> = extra.iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
-    extra.par_sort_unstable();
+    let extra: Vec<[u32; 2]> = extra.par_iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
+    // Sorted by (smaller, larger end) packed into one key ([`crate::graph::par_radix_sort_by_key`]).
+    let shift = extra.par_iter().map(|e| u32::BITS - e[1].leading_zeros()).max().unwrap_or(0);
+    let mut extra = crate::graph::par_radix_sort_by_key(&extra, |e| (u64::from(e[0]) << shift) | u64::from(e[1])).1;
     extra.dedup();
     if extra.is_empty() {
         return;
