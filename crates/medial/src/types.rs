@@ -88,7 +88,7 @@ const MERGE_PIECE: usize = 65536;
 /// sorting the existing edges again: the sorted extra edges are merged in, in parallel pieces
 /// of the old edges, each with the extra edges that sort before the next piece's first edge
 /// and written straight into its place in the result (found by counting, per piece, the extra
-/// edges already present).
+/// edges already present, in one merge-like pass).
 pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
     let extra: Vec<[u32; 2]> = extra.par_iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
     // Sorted by (smaller, larger end) packed into one key ([`crate::graph::par_radix_sort_by_key`]).
@@ -110,7 +110,7 @@ pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extr
         .collect();
     let present: Vec<usize> = (0..pieces)
         .into_par_iter()
-        .map(|p| extra[cuts[p]..cuts[p + 1]].iter().filter(|e| edges[bounds[p]..bounds[p + 1]].binary_search(e).is_ok()).count())
+        .map(|p| common_count(&edges[bounds[p]..bounds[p + 1]], &extra[cuts[p]..cuts[p + 1]]))
         .collect();
     let mut offsets = vec![0];
     for p in 0..pieces {
@@ -124,6 +124,19 @@ pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extr
         },
     );
     (*edges, *counts) = (merged, merged_counts);
+}
+
+/// The number of edges in both sorted unique lists, by one merge-like pass over them.
+fn common_count(a: &[[u32; 2]], b: &[[u32; 2]]) -> usize {
+    let (mut i, mut j, mut count) = (0, 0, 0);
+    while i < a.len() && j < b.len() {
+        match a[i].cmp(&b[j]) {
+            std::cmp::Ordering::Less => i += 1,
+            std::cmp::Ordering::Greater => j += 1,
+            std::cmp::Ordering::Equal => (i, j, count) = (i + 1, j + 1, count + 1),
+        }
+    }
+    count
 }
 
 /// Writes the sorted unique `old` edges (with their counts) and `extra` edges (sorted, unique;
