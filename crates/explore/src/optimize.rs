@@ -383,19 +383,19 @@ impl Problem for StudyProblem<'_> {
 
 /// What an optimization method found: the minimiser's result, the measurement and wall time of
 /// every evaluation (aligned with the history; `None` when it failed), why evaluations failed
-/// (history index, message) and the wall time of each morph model's build (L-BFGS only).
+/// (history index, message) and each morph model's build (L-BFGS only).
 #[derive(Debug, Clone, Default)]
 pub struct OptimizationRun {
     pub found: minimize::Minimum,
     pub measured: Vec<Option<(Measured, f64)>>,
     pub failures: Vec<(usize, String)>,
-    pub rebuild_s: Vec<f64>,
+    pub builds: Vec<morph::MorphBuild>,
 }
 
 impl OptimizationRun {
     /// Evaluations used: every assemble and solve, and every morph model's build.
     pub fn used(&self) -> usize {
-        self.found.history.len() + self.rebuild_s.len()
+        self.found.history.len() + self.builds.len()
     }
 }
 
@@ -412,8 +412,8 @@ struct Timings {
     evaluation_s: Vec<f64>,
     /// Evaluations whose FE surface was rebuilt by contouring (the remeshed one was refused).
     contoured_evaluations: usize,
-    /// Wall time of each morph model's build (L-BFGS; each counts as an evaluation).
-    morph_rebuild_s: Vec<f64>,
+    /// Each morph model's build (L-BFGS; each counts as an evaluation).
+    morph_models: Vec<morph::MorphBuild>,
     export_and_full_fe_s: f64,
     /// Failed evaluations and why.
     failures: Vec<(usize, String)>,
@@ -436,7 +436,7 @@ fn nelder_mead(designer: &Designer, spec: &OptimizationSpec, reference_k: &[f64]
     let failed = problem.failures.into_inner().unwrap_or_default();
     let failures = found.history.iter().enumerate().filter_map(|(i, e)| failed.get(&bits(&e.x)).map(|m| (i, m.clone()))).collect();
     let measured = found.history.iter().map(|e| measured.get(&bits(&e.x)).cloned()).collect();
-    OptimizationRun { found, measured, failures, rebuild_s: Vec::new() }
+    OptimizationRun { found, measured, failures, builds: Vec::new() }
 }
 
 /// Runs `[optimization]` (see the module docs) and returns its report part.
@@ -528,7 +528,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         mean_stage_s: stages.map(|s| s / times.len().max(1) as f64),
         evaluation_s: times,
         contoured_evaluations,
-        morph_rebuild_s: outcome.rebuild_s.clone(),
+        morph_models: outcome.builds.clone(),
         export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
         failures: outcome.failures.clone(),
     };
@@ -562,13 +562,13 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
                 md,
                 "L-BFGS (argmin, More-Thuente line search) with the adjoint compliance gradient on morphed tet meshes (topology kept, nodes moved by the limit surface's parameter velocities, loads frozen), on sigmoid-mapped variables with an augmented Lagrangian; {constraints}{}; containment during the search by the first-order outside volume of the morphed boundary. {} morph models (built at the start and rebuilt when a run ended or a node moved {} element sizes; the `outer` column of `optimization.csv` is the morph model), {} evaluations on them (at most {} with the builds; the best is chosen among each model's first evaluation, on its freshly built mesh), {:.1} s wall, {:.2} s per evaluation, {:.1} s per build.\n",
                 if spec.objective == Objective::WorstRatio { format!(" (L-BFGS minimises its log-sum-exp of sharpness {SMOOTH_MAX_SHARPNESS})") } else { String::new() },
-                outcome.rebuild_s.len(),
+                outcome.builds.len(),
                 lbfgs::REMESH_MOVE,
                 found.history.len(),
                 spec.max_evaluations,
                 wall,
                 timings.mean_evaluation_s,
-                outcome.rebuild_s.iter().sum::<f64>() / outcome.rebuild_s.len().max(1) as f64
+                outcome.builds.iter().map(|b| b.build_s).sum::<f64>() / outcome.builds.len().max(1) as f64
             );
         }
     }

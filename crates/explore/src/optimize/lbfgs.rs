@@ -222,7 +222,7 @@ pub fn minimize_morph(problem: &MorphProblem, start: &[f64]) -> Result<Optimizat
                 break;
             }
         };
-        run.rebuild_s.push(built.elapsed().as_secs_f64());
+        run.builds.push(model.record(built.elapsed().as_secs_f64()));
         let state = RefCell::new(InnerState { run: std::mem::take(&mut run), cache: BTreeMap::new(), start: None, best: None, rebuild: false });
         let inner = Inner { problem, model: &model, index, lagrangian: &lagrangian, state: &state };
         let solver = LBFGS::new(MoreThuenteLineSearch::new(), MEMORY);

@@ -45,6 +45,10 @@ pub struct MorphModel {
     boundary_faces: Vec<[u32; 3]>,
     /// The boundary nodes that follow the limit surface (within [`BOUNDARY_TOLERANCE`]).
     pub moving_nodes: Vec<u32>,
+    /// All boundary nodes (corners and mid-edge nodes of the boundary faces).
+    pub boundary_nodes: usize,
+    /// Distance of each moving node from the limit surface.
+    moving_distances: Vec<f64>,
     /// Where containment is measured for each node at theta0: a moving node's closest point on
     /// the limit surface (the FE surface is remeshed and offset off it), else the node itself.
     anchors: Vec<DVec3>,
@@ -54,6 +58,25 @@ pub struct MorphModel {
     pub contoured: bool,
     materials: Vec<Material>,
     solve_options: SolveOptions,
+}
+
+/// The record of a morph model's build (`optimization.json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MorphBuild {
+    /// The parameters it was built at.
+    pub theta: Vec<f64>,
+    /// Wall time of the build (limit surfaces, FE mesh, velocity extension).
+    pub build_s: f64,
+    pub nodes: usize,
+    pub elements: usize,
+    /// Nodes on the FE mesh's boundary, and those of them that follow the limit surface.
+    pub boundary_nodes: usize,
+    pub moving_nodes: usize,
+    /// Moving nodes farther than 0.05 element sizes from the limit surface (the remeshed FE
+    /// surface's offset).
+    pub moving_beyond_0_05h: usize,
+    /// Largest distance of a moving node from the limit surface, in element sizes.
+    pub max_moving_distance_h: f64,
 }
 
 /// k, V, containment and their gradients of one morphed design.
@@ -118,10 +141,12 @@ impl MorphModel {
         let tolerance = BOUNDARY_TOLERANCE * designer.element_size;
         let mut boundary_velocity = vec![vec![DVec3::ZERO; boundary_nodes.len()]; theta0.len()];
         let mut moving_nodes = Vec::new();
+        let mut moving_distances = Vec::new();
         let mut anchors = mesh.nodes.clone();
         for (i, &n) in boundary_nodes.iter().enumerate() {
             let Some(hit) = bvh.closest_point(mesh.nodes[n as usize]).filter(|h| h.distance_squared <= tolerance * tolerance) else { continue };
             moving_nodes.push(n);
+            moving_distances.push(hit.distance_squared.sqrt());
             anchors[n as usize] = hit.point;
             let corners = limit.triangles[hit.triangle as usize];
             for (j, v) in limit_velocities.iter().enumerate() {
@@ -145,12 +170,29 @@ impl MorphModel {
             velocities,
             boundary_faces,
             moving_nodes,
+            boundary_nodes: boundary_nodes.len(),
+            moving_distances,
             anchors,
             element_size: designer.element_size,
             contoured: fe.contoured,
             materials,
             solve_options,
         })
+    }
+
+    /// The record of this model's build, which took `build_s` seconds.
+    pub fn record(&self, build_s: f64) -> MorphBuild {
+        let h = self.element_size;
+        MorphBuild {
+            theta: self.theta0.clone(),
+            build_s,
+            nodes: self.meshed.mesh.mesh.nodes.len(),
+            elements: self.meshed.mesh.mesh.n_elements(),
+            boundary_nodes: self.boundary_nodes,
+            moving_nodes: self.moving_nodes.len(),
+            moving_beyond_0_05h: self.moving_distances.iter().filter(|&&d| d > 0.05 * h).count(),
+            max_moving_distance_h: self.moving_distances.iter().fold(0.0, |m: f64, &d| m.max(d)) / h,
+        }
     }
 
     /// The mesh with its nodes moved to `theta`.
