@@ -620,3 +620,31 @@ fn convergence_plot(history: &[minimize::Evaluation]) -> medialcad_viz::Image {
     let series = [Series { name: "objective".into(), points: all }, Series { name: "best feasible".into(), points: best }];
     line_plot(&series, "Optimization convergence", "evaluation", "objective", false, (700, 420))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smooth objective's weights are its derivatives in k; the smooth worst ratio lies
+    /// within ln(cases) / sharpness above the worst ratio and equals it for one case.
+    #[test]
+    fn smooth_objective_derivatives_match_differences() {
+        let reference = [2.0, 5.0, 4.0];
+        let k = [2.02, 5.05, 3.9];
+        for objective in [Objective::SumK, Objective::WorstRatio] {
+            let (value, weights) = smooth_objective(objective, &k, &reference);
+            let exact = objective_value(objective, &k, &reference);
+            assert!(value >= exact - 1e-15 && value <= exact + (3.0_f64).ln() / SMOOTH_MAX_SHARPNESS, "{objective:?}: {value} vs {exact}");
+            for i in 0..3 {
+                let h = 1e-7;
+                let (mut p, mut m) = (k, k);
+                p[i] += h;
+                m[i] -= h;
+                let fd = (smooth_objective(objective, &p, &reference).0 - smooth_objective(objective, &m, &reference).0) / (2.0 * h);
+                assert!((weights[i] - fd).abs() < 1e-6 * weights.iter().fold(0.0, |a: f64, &b| a.max(b)), "{objective:?} {i}: {} vs {fd}", weights[i]);
+            }
+        }
+        let (one, _) = smooth_objective(Objective::WorstRatio, &[3.0], &[2.0]);
+        assert!((one - 1.5).abs() < 1e-15, "{one}");
+    }
+}

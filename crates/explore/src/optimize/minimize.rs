@@ -342,3 +342,50 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
     let best = best_index(&history).unwrap_or(0);
     Minimum { history, best, multipliers: lagrangian.multipliers }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Central difference of `f` at `x` along coordinate `i`.
+    fn central(f: impl Fn(&[f64]) -> f64, x: &[f64], i: usize, h: f64) -> f64 {
+        let (mut p, mut m) = (x.to_vec(), x.to_vec());
+        p[i] += h;
+        m[i] -= h;
+        (f(&p) - f(&m)) / (2.0 * h)
+    }
+
+    #[test]
+    fn sigmoid_map_inverts_and_its_derivative_matches_differences() {
+        let (lower, upper) = ([0.5, -2.0], [1.5, 6.0]);
+        let map = SigmoidMap { lower: &lower, upper: &upper };
+        let x = [0.8, 3.0];
+        let z = map.z_of(&x);
+        let back = map.x_of(&z);
+        assert!((back[0] - 0.8).abs() < 1e-12 && (back[1] - 3.0).abs() < 1e-12, "{back:?}");
+        let d = map.dx_dz(&z);
+        for i in 0..2 {
+            let fd = central(|z| map.x_of(z)[i], &z, i, 1e-5);
+            assert!((d[i] - fd).abs() < 1e-8 * fd.abs(), "dx/dz {} vs {fd}", d[i]);
+        }
+    }
+
+    /// The merit's derivative in g_j is the constraint weight, on both sides of each kink
+    /// (inactive, active, with and without a multiplier).
+    #[test]
+    fn augmented_lagrangian_weights_are_the_merits_derivatives() {
+        let mut al = AugmentedLagrangian::new(10.0);
+        al.update(&[0.3, -0.5]);
+        assert_eq!(al.multipliers, [3.0, 0.0]);
+        for g in [[0.2, -0.4], [-0.1, 0.05], [-0.5, 0.3]] {
+            let w = al.constraint_weights(&g);
+            for j in 0..2 {
+                let fd = central(|g| al.merit(1.0, g), &g, j, 1e-6);
+                assert!((w[j] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "g {g:?}: weight {} vs {fd}", w[j]);
+            }
+        }
+        // The violation fell by less than a factor of 4: the penalty grows.
+        al.update(&[0.2, -0.5]);
+        assert_eq!(al.penalty, 100.0);
+    }
+}
