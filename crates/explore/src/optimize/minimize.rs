@@ -364,9 +364,9 @@ mod tests {
         let back = map.x_of(&z);
         assert!((back[0] - 0.8).abs() < 1e-12 && (back[1] - 3.0).abs() < 1e-12, "{back:?}");
         let d = map.dx_dz(&z);
-        for i in 0..2 {
+        for (i, di) in d.iter().enumerate() {
             let fd = central(|z| map.x_of(z)[i], &z, i, 1e-5);
-            assert!((d[i] - fd).abs() < 1e-8 * fd.abs(), "dx/dz {} vs {fd}", d[i]);
+            assert!((di - fd).abs() < 1e-8 * fd.abs(), "dx/dz {di} vs {fd}");
         }
     }
 
@@ -379,9 +379,9 @@ mod tests {
         assert_eq!(al.multipliers, [3.0, 0.0]);
         for g in [[0.2, -0.4], [-0.1, 0.05], [-0.5, 0.3]] {
             let w = al.constraint_weights(&g);
-            for j in 0..2 {
+            for (j, wj) in w.iter().enumerate() {
                 let fd = central(|g| al.merit(1.0, g), &g, j, 1e-6);
-                assert!((w[j] - fd).abs() < 1e-6 * (1.0 + fd.abs()), "g {g:?}: weight {} vs {fd}", w[j]);
+                assert!((wj - fd).abs() < 1e-6 * (1.0 + fd.abs()), "g {g:?}: weight {wj} vs {fd}");
             }
         }
         // The violation fell by less than a factor of 4: the penalty grows.
