@@ -50,8 +50,10 @@ pub struct MorphModel {
     /// Distance of each moving node from the limit surface.
     moving_distances: Vec<f64>,
     /// Where containment is measured for each node at theta0: a moving node's closest point on
-    /// the limit surface (the FE surface is remeshed and offset off it), else the node itself.
-    anchors: Vec<DVec3>,
+    /// the limit surface (the FE surface is remeshed and offset off it); `None` for the others
+    /// (interior nodes, and non-design bodies and trim cuts, which lie in the design space by
+    /// construction and do not move).
+    anchors: Vec<Option<DVec3>>,
     /// The element size of the mesh.
     pub element_size: f64,
     /// Whether its FE surface was rebuilt by contouring.
@@ -87,10 +89,10 @@ pub struct MorphEvaluation {
     /// Mesh volume.
     pub volume: f64,
     /// First-order volume outside the design space: sum over boundary faces of a third of the
-    /// area times each corner's distance outside (measured at its anchor on the limit surface,
-    /// moved with it).
+    /// area times each moving corner's distance outside (measured at its anchor on the limit
+    /// surface, moved with it).
     pub outside_volume: f64,
-    /// Largest distance of a boundary node outside the design space.
+    /// Largest distance of a moving node's anchor outside the design space.
     pub max_exceedance: f64,
     /// dk_i/dtheta_j per load case i.
     pub d_k: Vec<Vec<f64>>,
@@ -142,12 +144,12 @@ impl MorphModel {
         let mut boundary_velocity = vec![vec![DVec3::ZERO; boundary_nodes.len()]; theta0.len()];
         let mut moving_nodes = Vec::new();
         let mut moving_distances = Vec::new();
-        let mut anchors = mesh.nodes.clone();
+        let mut anchors = vec![None; mesh.nodes.len()];
         for (i, &n) in boundary_nodes.iter().enumerate() {
             let Some(hit) = bvh.closest_point(mesh.nodes[n as usize]).filter(|h| h.distance_squared <= tolerance * tolerance) else { continue };
             moving_nodes.push(n);
             moving_distances.push(hit.distance_squared.sqrt());
-            anchors[n as usize] = hit.point;
+            anchors[n as usize] = Some(hit.point);
             let corners = limit.triangles[hit.triangle as usize];
             for (j, v) in limit_velocities.iter().enumerate() {
                 boundary_velocity[j][i] = (0..3).map(|k| hit.barycentric[k] * v[corners[k] as usize]).sum();
@@ -240,9 +242,9 @@ impl MorphModel {
         let mut node_gradient = vec![DVec3::ZERO; mesh.nodes.len()];
         let (mut volume, mut exceedance) = (0.0, 0.0_f64);
         let reference = &self.meshed.mesh.mesh.nodes;
-        let moved_anchor = |n: usize| self.anchors[n] + (mesh.nodes[n] - reference[n]);
+        let outside = |n: usize| self.anchors[n].map_or((0.0, DVec3::ZERO), |a| space.outside_direction(a + (mesh.nodes[n] - reference[n])));
         for f in &self.boundary_faces {
-            let d = f.map(|n| *distance[n as usize].get_or_insert_with(|| space.outside_direction(moved_anchor(n as usize))));
+            let d = f.map(|n| *distance[n as usize].get_or_insert_with(|| outside(n as usize)));
             let sum: f64 = d.iter().map(|d| d.0).sum();
             if sum <= 0.0 {
                 continue;
