@@ -228,7 +228,7 @@ where
 /// [`par_radix_sort_by_key`] splits on.
 const RADIX_BITS: u32 = 11;
 /// Bits per digit inside the buckets of [`par_radix_sort_by_key`] (a thousand or so items each).
-const BUCKET_RADIX_BITS: u32 = 8;
+const BUCKET_RADIX_BITS: u32 = 10;
 /// Below this many items [`radix_sort_by_key`] uses the (stable) comparison sort.
 const RADIX_MIN: usize = 4096;
 /// Below this many items a bucket of [`par_radix_sort_by_key`] uses the comparison sort.
@@ -290,7 +290,7 @@ fn lsd_radix<T: Copy>(items: &mut [T], buffer: &mut [T], key: &impl Fn(&T) -> u6
 
 /// Parallel stable radix sort (most significant digit first, then least): `items` are split by
 /// the top 11-bit digit of their `key` with the parallel, stable [`counting_sort`], then each
-/// bucket is sorted on the lower bits by LSD passes ([`lsd_radix`], 8-bit digits), the buckets
+/// bucket is sorted on the lower bits by LSD passes ([`lsd_radix`], 10-bit digits), the buckets
 /// in parallel. Returns the bucket offsets and the sorted items (the order of `sort_by_key`);
 /// equal keys always share a bucket, so callers may walk the buckets in parallel. Small inputs
 /// are sorted in one piece (one bucket).
