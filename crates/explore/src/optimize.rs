@@ -2,8 +2,11 @@
 //! hand): radius-group scale factors, rim scales and dilation factors as bounded variables of the
 //! fixed cage (medial axis and cage are computed once), minimising the key figure k = c V summed
 //! over the load cases or the worst k ratio against the proposal, subject to the design-space
-//! containment (and optionally V at most the proposal's), by Nelder-Mead with an augmented
-//! Lagrangian ([`minimize`]). Writes `optimization.csv`, `convergence.png`, the best design under
+//! containment (and optionally V at most the proposal's), inside an augmented Lagrangian
+//! ([`minimize::outer_loop`]) by Nelder-Mead on rebuilt designs ([`minimize`]) or by L-BFGS with
+//! the adjoint gradient on morphed meshes ([`lbfgs`]). Nelder-Mead's V is the design surface's
+//! volume; L-BFGS's is the tet mesh's on morphed points and the design surface's on built ones.
+//! Writes `optimization.csv`, `convergence.png`, `optimization.json`, the best design under
 //! `optimized/` with the edits file that reproduces it, and the `optimized` table rows.
 
 pub mod design;
@@ -95,7 +98,8 @@ pub struct OptimizationSpec {
     /// `[[optimization.variable]]` tables.
     #[serde(rename = "variable")]
     pub variables: Vec<Variable>,
-    /// Distinct design evaluations at most (each is solid, FE and containment).
+    /// Evaluations at most: Nelder-Mead's distinct designs (solid, FE and containment each);
+    /// lbfgs-morph's assemblies and solves and its morph-model builds.
     #[serde(default = "default_evaluations")]
     pub max_evaluations: usize,
     /// Largest allowed volume outside the design space, as a fraction of V.
@@ -107,7 +111,7 @@ pub struct OptimizationSpec {
     /// FE settings of the evaluations (the best design is rerun at the study's settings).
     #[serde(default)]
     pub fe: CoarseFe,
-    /// Evaluations run at once (the initial simplices).
+    /// Evaluations run at once (Nelder-Mead's initial simplices; lbfgs-morph runs one at a time).
     #[serde(default = "default_parallel")]
     pub parallel_evaluations: usize,
 }
@@ -142,7 +146,7 @@ impl OptimizationSpec {
             }
         }
         if self.max_evaluations < self.variables.len() + 1 {
-            return Err(format!("optimization: max_evaluations must be at least {} (one simplex)", self.variables.len() + 1));
+            return Err(format!("optimization: max_evaluations must be at least {} (one Nelder-Mead simplex)", self.variables.len() + 1));
         }
         if !(self.outside_tolerance > 0.0 && self.outside_tolerance < 1.0) {
             return Err(format!("optimization: outside_tolerance must lie in (0, 1), got {}", self.outside_tolerance));
@@ -298,14 +302,42 @@ pub fn study_extras(context: &StudyContext, progress: &dyn Progress) -> Result<V
     Ok(parts)
 }
 
-/// The study as a [`Problem`]: normalised objective and constraints g = outside / tolerance - 1
-/// and, optionally, 100 (V / V_proposal - 1).
+/// The study's normalised constraints g <= 0 (both methods): g = outside fraction / tolerance - 1
+/// and, with a volume limit, 100 (V / limit - 1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Constraints {
+    /// Largest allowed outside volume, as a fraction of V.
+    pub outside_tolerance: f64,
+    /// V at most this, when set (the proposal's surface volume).
+    pub volume_limit: Option<f64>,
+}
+
+impl Constraints {
+    /// g at outside volume fraction `outside_fraction` and volume `volume`.
+    pub fn values(&self, outside_fraction: f64, volume: f64) -> Vec<f64> {
+        let mut g = vec![outside_fraction / self.outside_tolerance - 1.0];
+        if let Some(v) = self.volume_limit {
+            g.push(100.0 * (volume / v - 1.0));
+        }
+        g
+    }
+
+    /// The gradients of g (one vector per constraint) from those of the outside fraction and V.
+    pub fn gradients(&self, d_fraction: &[f64], d_volume: &[f64]) -> Vec<Vec<f64>> {
+        let mut d_g = vec![d_fraction.iter().map(|d| d / self.outside_tolerance).collect()];
+        if let Some(v) = self.volume_limit {
+            d_g.push(d_volume.iter().map(|d| 100.0 * d / v).collect());
+        }
+        d_g
+    }
+}
+
+/// The study as a [`Problem`]: normalised objective and [`Constraints`].
 struct StudyProblem<'a> {
     designer: &'a Designer<'a>,
     reference_k: Vec<f64>,
     objective: Objective,
-    outside_tolerance: f64,
-    volume_limit: Option<f64>,
+    constraints: Constraints,
     measured: Mutex<BTreeMap<Vec<u64>, (Measured, f64)>>,
     /// Why evaluations failed, by parameter vector.
     failures: Mutex<BTreeMap<Vec<u64>, String>>,
@@ -318,11 +350,7 @@ impl StudyProblem<'_> {
     }
 
     fn constraints_of(&self, m: &Measured) -> Vec<f64> {
-        let mut g = vec![m.containment.outside_fraction / self.outside_tolerance - 1.0];
-        if let Some(v) = self.volume_limit {
-            g.push(100.0 * (m.volume / v - 1.0));
-        }
-        g
+        self.constraints.values(m.containment.outside_fraction, m.volume)
     }
 }
 
@@ -381,15 +409,23 @@ impl Problem for StudyProblem<'_> {
     }
 }
 
-/// What an optimization method found: the minimiser's result, the measurement and wall time of
-/// every evaluation (aligned with the history; `None` when it failed), why evaluations failed
-/// (history index, message) and each morph model's build (L-BFGS only).
+/// What an optimization method found.
 #[derive(Debug, Clone, Default)]
 pub struct OptimizationRun {
+    /// The minimiser's result.
     pub found: minimize::Minimum,
+    /// The measurement and wall time of every evaluation (aligned with the history; `None` when
+    /// it failed).
     pub measured: Vec<Option<(Measured, f64)>>,
+    /// Whether each evaluation was made on a freshly built mesh (all for Nelder-Mead; L-BFGS:
+    /// a morph model's start), aligned with the history.
+    pub built: Vec<bool>,
+    /// Why evaluations failed (history index, message).
     pub failures: Vec<(usize, String)>,
+    /// Each morph model's build (L-BFGS only).
     pub builds: Vec<morph::MorphBuild>,
+    /// argmin's termination of each L-BFGS run (L-BFGS only).
+    pub terminations: Vec<String>,
 }
 
 impl OptimizationRun {
@@ -410,10 +446,12 @@ struct Timings {
     /// Mean wall times of the stages of an evaluation: solid, union, FE, containment.
     mean_stage_s: [f64; 4],
     evaluation_s: Vec<f64>,
-    /// Evaluations whose FE surface was rebuilt by contouring (the remeshed one was refused).
+    /// Evaluations (lbfgs-morph: morph model builds) whose FE surface was rebuilt by contouring.
     contoured_evaluations: usize,
     /// Each morph model's build (L-BFGS; each counts as an evaluation).
     morph_models: Vec<morph::MorphBuild>,
+    /// argmin's termination of each L-BFGS run (lbfgs-morph).
+    lbfgs_terminations: Vec<String>,
     export_and_full_fe_s: f64,
     /// Failed evaluations and why.
     failures: Vec<(usize, String)>,
@@ -425,8 +463,7 @@ fn nelder_mead(designer: &Designer, spec: &OptimizationSpec, reference_k: &[f64]
         designer,
         reference_k: reference_k.to_vec(),
         objective: spec.objective,
-        outside_tolerance: spec.outside_tolerance,
-        volume_limit,
+        constraints: Constraints { outside_tolerance: spec.outside_tolerance, volume_limit },
         measured: Mutex::new(BTreeMap::new()),
         failures: Mutex::new(BTreeMap::new()),
     };
@@ -436,7 +473,8 @@ fn nelder_mead(designer: &Designer, spec: &OptimizationSpec, reference_k: &[f64]
     let failed = problem.failures.into_inner().unwrap_or_default();
     let failures = found.history.iter().enumerate().filter_map(|(i, e)| failed.get(&bits(&e.x)).map(|m| (i, m.clone()))).collect();
     let measured = found.history.iter().map(|e| measured.get(&bits(&e.x)).cloned()).collect();
-    OptimizationRun { found, measured, failures, builds: Vec::new() }
+    let built = vec![true; found.history.len()];
+    OptimizationRun { found, measured, built, failures, builds: Vec::new(), terminations: Vec::new() }
 }
 
 /// Runs `[optimization]` (see the module docs) and returns its report part.
@@ -455,21 +493,19 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     let volume_limit = spec.volume_at_most_proposal.then(|| context.proposal_part.signed_volume());
     let lower: Vec<f64> = spec.variables.iter().map(|v| v.min).collect();
     let upper: Vec<f64> = spec.variables.iter().map(|v| v.max).collect();
+    let options = MinimizeOptions::new(lower, upper, start, spec.max_evaluations);
     let outcome = match spec.method {
-        Method::NelderMead => nelder_mead(&designer, spec, &reference_k, volume_limit, MinimizeOptions::new(lower, upper, start, spec.max_evaluations)),
+        Method::NelderMead => nelder_mead(&designer, spec, &reference_k, volume_limit, options),
         Method::LbfgsMorph => {
             let problem = lbfgs::MorphProblem {
                 designer: &designer,
                 space: context.space,
                 reference_k: &reference_k,
                 objective: spec.objective,
-                outside_tolerance: spec.outside_tolerance,
-                volume_limit,
-                lower,
-                upper,
-                max_evaluations: spec.max_evaluations,
+                constraints: Constraints { outside_tolerance: spec.outside_tolerance, volume_limit },
+                options,
             };
-            lbfgs::minimize_morph(&problem, &start)?
+            lbfgs::minimize_morph(&problem)?
         }
     };
     let found = &outcome.found;
@@ -483,7 +519,10 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     }
     let cases: Vec<String> = context.proposal_rows().iter().map(|r| r.load_case.clone()).collect();
     let labels: Vec<String> = targets.iter().map(Target::label).collect();
-    let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible", labels.join(","));
+    // lbfgs-morph's rows say whether their mesh was built or morphed (Nelder-Mead builds every one).
+    let morph = spec.method == Method::LbfgsMorph;
+    let mesh_column = if morph { ",mesh" } else { "" };
+    let mut csv = format!("evaluation,outer,{},objective,outside_volume_fraction,volume_ratio,feasible{mesh_column}", labels.join(","));
     cases.iter().for_each(|c| csv.push_str(&format!(",k_{c}")));
     csv.push('\n');
     let proposal_volume = context.proposal_part.signed_volume();
@@ -497,15 +536,21 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
                 times.push(*t);
                 (0..4).for_each(|j| stages[j] += m.times[j]);
                 fields.extend([number(*f), number(m.containment.outside_fraction), number(m.volume / proposal_volume), (e.violation() <= 0.0).to_string()]);
-                fields.extend(m.cases.iter().map(|c| number(c.k)));
             }
-            _ => fields.extend(std::iter::repeat_n("failed".to_string(), 4 + cases.len())),
+            _ => fields.extend(std::iter::repeat_n("failed".to_string(), 4)),
+        }
+        if morph {
+            fields.push(if outcome.built[i] { "built" } else { "morphed" }.to_string());
+        }
+        match &outcome.measured[i] {
+            Some((m, _)) if e.value.is_some() => fields.extend(m.cases.iter().map(|c| number(c.k))),
+            _ => fields.extend(std::iter::repeat_n("failed".to_string(), cases.len())),
         }
         csv.push_str(&fields.join(","));
         csv.push('\n');
     }
     write_text(&context.dir.join("optimization.csv"), &csv)?;
-    let plot = convergence_plot(&found.history);
+    let plot = convergence_plot(&found.history, &outcome.built);
     let plot_path = context.dir.join("convergence.png");
     plot.write_png(&plot_path).map_err(|e| ExploreError::Input(e.to_string()))?;
 
@@ -518,7 +563,10 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     progress.begin("optimized design", None);
     let (rows, solid) = context.export(&designer, &best.x, "optimized", "optimized", progress)?;
     progress.end();
-    let contoured_evaluations = outcome.measured.iter().flatten().filter(|(m, _)| m.contoured).count();
+    let contoured_evaluations = match spec.method {
+        Method::NelderMead => outcome.measured.iter().flatten().filter(|(m, _)| m.contoured).count(),
+        Method::LbfgsMorph => outcome.builds.iter().filter(|b| b.contoured).count(),
+    };
     let timings = Timings {
         method: spec.method,
         evaluations: found.history.len(),
@@ -529,6 +577,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         evaluation_s: times,
         contoured_evaluations,
         morph_models: outcome.builds.clone(),
+        lbfgs_terminations: outcome.terminations.clone(),
         export_and_full_fe_s: export_start.elapsed().as_secs_f64(),
         failures: outcome.failures.clone(),
     };
@@ -560,7 +609,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
         Method::LbfgsMorph => {
             let _ = writeln!(
                 md,
-                "L-BFGS (argmin, More-Thuente line search) with the adjoint compliance gradient on morphed tet meshes (topology kept, nodes moved by the limit surface's parameter velocities, loads frozen), on sigmoid-mapped variables with an augmented Lagrangian; {constraints}{}; containment during the search by the first-order outside volume of the morphed boundary. {} morph models (built at the start and rebuilt when a run ended or a node moved {} element sizes; the `outer` column of `optimization.csv` is the morph model), {} evaluations on them (at most {} with the builds; the best is chosen among each model's first evaluation, on its freshly built mesh), {:.1} s wall, {:.2} s per evaluation, {:.1} s per build.\n",
+                "L-BFGS (argmin, More-Thuente line search) with the adjoint compliance gradient on morphed tet meshes (topology kept, nodes moved by the limit surface's parameter velocities, loads frozen), on sigmoid-mapped variables with an augmented Lagrangian; {constraints}{}; containment and V on morphed meshes by the first-order outside volume of the morphed boundary and the tet mesh's volume, on each freshly built one exactly (sampled) and by the design surface's volume, as Nelder-Mead measures them. {} morph models (built at the start and rebuilt when a run ended or a node moved {} element sizes, and at the final point; the `outer` column of `optimization.csv` is the L-BFGS run, its `mesh` column says whether the row's mesh was built or morphed), {} evaluations on them (at most {} with the builds; the best is chosen among the evaluations on built meshes), {:.1} s wall, {:.2} s per evaluation, {:.1} s per build.\n",
                 if spec.objective == Objective::WorstRatio { format!(" (L-BFGS minimises its log-sum-exp of sharpness {SMOOTH_MAX_SHARPNESS})") } else { String::new() },
                 outcome.builds.len(),
                 lbfgs::REMESH_MOVE,
@@ -572,7 +621,12 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
             );
         }
     }
-    let _ = writeln!(md, "{} of {} evaluations used a contoured FE surface (the remeshed one was refused).\n", contoured_evaluations, outcome.measured.iter().flatten().count());
+    let meshes = match spec.method {
+        Method::NelderMead => format!("{} evaluations", outcome.measured.iter().flatten().count()),
+        Method::LbfgsMorph => format!("{} morph models", outcome.builds.len()),
+    };
+    let refused = if context.study.study.fe.surface == crate::study::FeSurface::Remeshed { " (the remeshed one was refused)" } else { " (the study asks for it)" };
+    let _ = writeln!(md, "{contoured_evaluations} of {meshes} used a contoured FE surface{refused}.\n");
     let _ = writeln!(md, "| variable | min | max | start | best |\n|---|---|---|---|---|");
     for ((v, label), (s, b)) in spec.variables.iter().zip(&labels).zip(found.history[0].x.iter().zip(&best.x)) {
         let _ = writeln!(md, "| {label} | {} | {} | {s:.4} | {b:.4} |", v.min, v.max);
@@ -598,18 +652,19 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     if !timings.failures.is_empty() {
         let _ = writeln!(md, "\n{} evaluations failed (the first: {}); all are listed in `optimization.json`.", timings.failures.len(), timings.failures[0].1);
     }
-    Ok(ReportPart { rows, solids: vec![("optimized".to_string(), solid)], markdown: md, figures: vec![("Optimization: objective per evaluation and best feasible so far".into(), plot_path)] })
+    Ok(ReportPart { rows, solids: vec![("optimized".to_string(), solid)], markdown: md, figures: vec![(format!("Optimization: objective per evaluation and best feasible{} so far", if morph { " (built meshes)" } else { "" }), plot_path)] })
 }
 
-/// Objective per evaluation and the best feasible objective so far.
-fn convergence_plot(history: &[minimize::Evaluation]) -> medialcad_viz::Image {
+/// Objective per evaluation and the best feasible objective so far among the evaluations on
+/// built meshes (`built`; the morphed ones are first-order guides).
+fn convergence_plot(history: &[minimize::Evaluation], built: &[bool]) -> medialcad_viz::Image {
     let mut all = Vec::new();
     let mut best = Vec::new();
     let mut best_so_far = f64::INFINITY;
     for (i, e) in history.iter().enumerate() {
         if let Some((f, _)) = &e.value {
             all.push((i as f64, *f));
-            if e.violation() <= 0.0 && *f < best_so_far {
+            if built[i] && e.violation() <= 0.0 && *f < best_so_far {
                 best_so_far = *f;
             }
         }

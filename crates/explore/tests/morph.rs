@@ -1,6 +1,7 @@
 //! The morphing optimizer (`method = "lbfgs-morph"`): on the plate study (coarse Tet4), the morph
 //! model's gradients of k, V and the outside volume match central differences of its own
-//! figures; its morphed boundary follows the rebuilt limit surface; a study run with the method
+//! figures (both load cases), and so does the composed merit in the sigmoid variables; its
+//! morphed boundary follows the rebuilt limit surface; a study run with the method
 //! lowers the objective and reruns byte-identically, and study files accept the method and
 //! reject unknown ones.
 
@@ -12,6 +13,9 @@ use common::{repo, write_study};
 use glam::DVec3;
 use medialcad_explore::containment::SpaceShape;
 use medialcad_explore::optimize::design::{CoarseFe, Designer, ParameterKind, Target};
+use medialcad_explore::optimize::lbfgs::MorphProblem;
+use medialcad_explore::optimize::minimize::{AugmentedLagrangian, MinimizeOptions};
+use medialcad_explore::optimize::{Constraints, Objective};
 use medialcad_explore::optimize::morph::MorphModel;
 use medialcad_explore::pipeline::{prepare_surface, reconstruct};
 use medialcad_explore::run::reconstruct_options;
@@ -46,6 +50,8 @@ fn targets() -> Vec<Target> {
     vec![Target { kind: ParameterKind::RadiusScale, groups: "all".into() }, Target { kind: ParameterKind::RimScale, groups: "sheet*".into() }]
 }
 
+const LOWER: [f64; 2] = [0.8, 0.02];
+const UPPER: [f64; 2] = [1.25, 0.5];
 const RANGES: [f64; 2] = [0.45, 0.48];
 const THETA0: [f64; 2] = [0.9, 0.1];
 
@@ -77,7 +83,7 @@ fn morph_model_gradients_match_central_differences_and_its_boundary_follows_the_
         scratch: dir.join("scratch"),
         counter: AtomicUsize::new(0),
     };
-    let morph = MorphModel::build(&designer, &THETA0, &RANGES).unwrap();
+    let morph = MorphModel::build(&designer, &THETA0, &LOWER, &UPPER).unwrap();
 
     // Gradients at a morphed point against central differences of the model's own figures
     // (same mesh topology, frozen loads): the discrete k is smooth in theta. Steps of 1e-3 of the
@@ -94,15 +100,51 @@ fn morph_model_gradients_match_central_differences_and_its_boundary_follows_the_
             morph.evaluate(&designer.model, &space, &t).unwrap()
         };
         let (plus, minus) = (shifted(1.0), shifted(-1.0));
-        let fd_k = (plus.cases[0].k - minus.cases[0].k) / (2.0 * h);
+        assert_eq!(at.cases.len(), 2, "the plate has two load cases");
+        for (case, d_k) in at.d_k.iter().enumerate() {
+            let fd_k = (plus.cases[case].k - minus.cases[case].k) / (2.0 * h);
+            eprintln!("parameter {j}, case {case}: dk {} vs {fd_k}", d_k[j]);
+            assert!((d_k[j] - fd_k).abs() < 1e-5 * fd_k.abs(), "dk_{case}/dtheta_{j} {} vs {fd_k}", d_k[j]);
+        }
         let fd_v = (plus.volume - minus.volume) / (2.0 * h);
         let fd_out = (plus.outside_volume - minus.outside_volume) / (2.0 * h);
         let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-300);
-        eprintln!("parameter {j}: dk {} vs {fd_k}, dV {} vs {fd_v}, d outside {} vs {fd_out}", at.d_k[0][j], at.d_volume[j], at.d_outside[j]);
-        assert!(rel(at.d_k[0][j], fd_k) < 1e-5, "dk/dtheta_{j} {} vs {fd_k}", at.d_k[0][j]);
+        eprintln!("parameter {j}: dV {} vs {fd_v}, d outside {} vs {fd_out}", at.d_volume[j], at.d_outside[j]);
         assert!(rel(at.d_volume[j], fd_v) < 1e-5, "dV/dtheta_{j} {} vs {fd_v}", at.d_volume[j]);
         // max(0, distance) has kinks where nodes cross the box face within the step.
         assert!(rel(at.d_outside[j], fd_out) < 1e-3, "d outside/dtheta_{j} {} vs {fd_out}", at.d_outside[j]);
+    }
+
+    // The merit L-BFGS minimises (smooth worst ratio of both cases, both constraints active
+    // with multipliers) has the z-gradient of central differences in z.
+    let options = MinimizeOptions::new(LOWER.to_vec(), UPPER.to_vec(), THETA0.to_vec(), 40);
+    let map = options.map();
+    let z: Vec<f64> = map.z_of(&theta);
+    let reference: Vec<f64> = at.cases.iter().map(|c| c.k).collect();
+    let problem = MorphProblem {
+        designer: &designer,
+        space: &space,
+        reference_k: &reference,
+        objective: Objective::WorstRatio,
+        constraints: Constraints { outside_tolerance: 0.2 * at.outside_volume / at.volume, volume_limit: Some(0.99 * at.volume) },
+        options: options.clone(),
+    };
+    let mut lagrangian = AugmentedLagrangian::new(10.0);
+    lagrangian.update(&[0.5, 0.2]);
+    let merit_at = |z: &[f64]| problem.merit(&lagrangian, &morph.evaluate(&designer.model, &space, &map.x_of(z)).unwrap(), z);
+    let point = merit_at(&z);
+    assert!(point.constraints.iter().all(|&g| g > 0.0), "both constraints active: {:?}", point.constraints);
+    let scale = point.gradient.iter().fold(0.0, |m: f64, g| m.max(g.abs()));
+    for j in 0..2 {
+        let h = 5e-3;
+        let shifted = |s: f64| {
+            let mut t = z.clone();
+            t[j] += s * h;
+            merit_at(&t).merit
+        };
+        let fd = (shifted(1.0) - shifted(-1.0)) / (2.0 * h);
+        eprintln!("merit z-gradient {j}: {} vs {fd}", point.gradient[j]);
+        assert!((point.gradient[j] - fd).abs() < 1e-3 * scale, "d merit/dz_{j} {} vs {fd}", point.gradient[j]);
     }
 
     // Fidelity: at theta0 + 5 % of each range the moving boundary nodes keep their distance to
@@ -165,15 +207,16 @@ start = 0.1
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let value = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
     let start = value(&rows[0], "objective");
-    let best = rows.iter().filter(|r| r[col("feasible")] == "true").map(|r| value(r, "objective")).fold(f64::INFINITY, f64::min);
+    let best = rows.iter().filter(|r| r[col("feasible")] == "true" && r[col("mesh")] == "built").map(|r| value(r, "objective")).fold(f64::INFINITY, f64::min);
     eprintln!("plate lbfgs-morph: {} evaluations, objective at the start {start}, best feasible {best}", rows.len());
     assert!(best < start, "best {best} vs start {start}");
-    // Morph models are rebuilt as the run goes (`outer` is the model's index), and each build
-    // counts against the budget.
-    let models = rows.iter().map(|r| r[col("outer")].parse::<usize>().unwrap()).max().unwrap() + 1;
-    assert!(models >= 2 && rows.len() + models <= 40, "{} rows on {models} models", rows.len());
+    // Morph models are rebuilt as the run goes, each build counts against the budget, and each
+    // model's start row is on its built mesh.
     let json = std::fs::read_to_string(out.join("optimization.json")).unwrap();
-    assert!(json.contains("\"method\": \"lbfgs-morph\"") && json.contains("contoured_evaluations"), "{json}");
+    let models = json.matches("\"build_s\"").count();
+    let built = rows.iter().filter(|r| r[col("mesh")] == "built").count();
+    assert!(models >= 2 && rows.len() + models <= 40 && built >= models, "{} rows ({built} built) on {models} models", rows.len());
+    assert!(json.contains("\"method\": \"lbfgs-morph\"") && json.contains("contoured_evaluations") && json.contains("lbfgs_terminations"), "{json}");
     let table = std::fs::read_to_string(out.join("table.md")).unwrap();
     assert!(table.contains("L-BFGS") && table.contains("contoured FE surface"), "{table}");
     // The exported design (rebuilt and meshed afresh; here at the evaluations' own FE settings)

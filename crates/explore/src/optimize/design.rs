@@ -162,12 +162,14 @@ pub struct Built {
 pub struct Measured {
     pub cases: Vec<CaseResult>,
     pub containment: Containment,
-    /// Volume of the limit surface.
+    /// V: the signed volume of the design surface joined to the measured bodies (Nelder-Mead,
+    /// and lbfgs-morph on built meshes), or the morphed tet mesh's volume (lbfgs-morph).
     pub volume: f64,
     /// Wall times in seconds: solid (edits, dilation, limit surface), union with the non-design
     /// bodies, FE (remeshing, tet meshing, assembly, solution), containment.
     pub times: [f64; 4],
-    /// Whether the FE surface was rebuilt by contouring (the remeshed one was refused).
+    /// Whether the FE surface was made by contouring (the study asks for it, or the remeshed one
+    /// was refused).
     pub contoured: bool,
 }
 

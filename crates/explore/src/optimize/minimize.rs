@@ -1,7 +1,8 @@
-//! Bounded, inequality-constrained minimisation without derivatives: argmin's Nelder-Mead
-//! (Nelder and Mead 1965) on sigmoid-mapped variables inside a Powell-Hestenes-Rockafellar
-//! augmented Lagrangian outer loop (Nocedal and Wright 2006, section 17.4, with the
-//! max(0, .) form for inequalities). Every evaluation is cached by its parameter vector rounded
+//! Bounded, inequality-constrained minimisation on sigmoid-mapped variables ([`SigmoidMap`])
+//! inside a Powell-Hestenes-Rockafellar augmented Lagrangian outer loop (Nocedal and Wright 2006,
+//! section 17.4, with the max(0, .) form for inequalities; [`outer_loop`], shared with the
+//! L-BFGS of `lbfgs.rs`). Here without derivatives: argmin's Nelder-Mead (Nelder and Mead 1965)
+//! as the inner solver ([`minimize`]). Every evaluation is cached by its parameter vector rounded
 //! to a grid; the points of each initial simplex are evaluated in parallel (rayon).
 
 use std::collections::BTreeMap;
@@ -21,8 +22,9 @@ pub trait Problem: Sync {
 /// Settings of [`minimize`].
 #[derive(Debug, Clone)]
 pub struct MinimizeOptions {
-    /// Lower and upper bound of every variable (lower < upper).
+    /// Lower bound of every variable.
     pub lower: Vec<f64>,
+    /// Upper bound of every variable (above its lower bound).
     pub upper: Vec<f64>,
     /// Start point (clamped to 1 %..99 % of each range so that its sigmoid preimage is finite).
     pub start: Vec<f64>,
@@ -70,7 +72,9 @@ impl MinimizeOptions {
 /// x = lower + (upper - lower) / (1 + exp(-z)).
 #[derive(Debug, Clone, Copy)]
 pub struct SigmoidMap<'a> {
+    /// Lower bounds (x as z goes to minus infinity).
     pub lower: &'a [f64],
+    /// Upper bounds (x as z goes to infinity).
     pub upper: &'a [f64],
 }
 
@@ -106,7 +110,9 @@ impl SigmoidMap<'_> {
 /// (l_j/rho)^2), multipliers l_j >= 0 and penalty rho, updated after each outer iteration.
 #[derive(Debug, Clone)]
 pub struct AugmentedLagrangian {
+    /// Lagrange multiplier estimates l_j (empty before the first update: all 0).
     pub multipliers: Vec<f64>,
+    /// Penalty parameter rho.
     pub penalty: f64,
     last_violation: f64,
 }
@@ -154,6 +160,46 @@ impl AugmentedLagrangian {
     }
 }
 
+/// What an inner minimisation of [`outer_loop`] asks next.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OuterStep {
+    /// Update the multipliers and penalty at the constraints `g` the inner run ended on, then
+    /// run again unless `last`.
+    Update { g: Vec<f64>, last: bool },
+    /// Run again with the same multipliers and penalty (L-BFGS: its morph mesh is rebuilt).
+    Repeat,
+    /// Stop without an update.
+    Stop,
+}
+
+/// The augmented-Lagrangian outer loop (module docs): at most `iterations` inner minimisations
+/// `inner(iteration, merit function)`, starting at penalty `penalty`; returns the final
+/// multipliers and penalty.
+pub fn outer_loop(penalty: f64, iterations: usize, mut inner: impl FnMut(usize, &AugmentedLagrangian) -> OuterStep) -> AugmentedLagrangian {
+    let mut lagrangian = AugmentedLagrangian::new(penalty);
+    for iteration in 0..iterations {
+        match inner(iteration, &lagrangian) {
+            OuterStep::Update { g, last } => {
+                lagrangian.update(&g);
+                if last {
+                    break;
+                }
+            }
+            OuterStep::Repeat => {}
+            OuterStep::Stop => break,
+        }
+    }
+    lagrangian
+}
+
+/// The merit given to a failed evaluation (a point that cannot be built or whose morphed mesh
+/// inverts) in an inner run whose start point has merit `start`: 10 |start| + 1, above any merit
+/// a descent from the start reaches, and finite (argmin's line searches stop with an error on
+/// an infinite cost); 1e30 when the start itself failed.
+pub fn failed_merit(start: Option<f64>) -> f64 {
+    start.map_or(1e30, |s| 10.0 * s.abs() + 1.0)
+}
+
 /// One distinct evaluation, in evaluation order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
@@ -197,9 +243,6 @@ pub fn best_index(history: &[Evaluation]) -> Option<usize> {
     };
     (0..history.len()).min_by(|&a, &b| key(&history[a]).partial_cmp(&key(&history[b])).unwrap_or(std::cmp::Ordering::Equal))
 }
-
-/// Merit of a failed evaluation (larger than any sensible normalised merit).
-const FAILED_MERIT: f64 = 1e30;
 
 struct Search<'a, P: Problem> {
     problem: &'a P,
@@ -278,11 +321,13 @@ struct Merit<'s, 'a, P: Problem> {
     outer: usize,
     /// Evaluation count at which this outer iteration stops.
     limit: usize,
+    /// Merit of a failed evaluation ([`failed_merit`] of the simplex's first point).
+    failed: f64,
 }
 
 impl<P: Problem> Merit<'_, '_, P> {
     fn of(&self, e: &Evaluation) -> f64 {
-        e.value.as_ref().map_or(FAILED_MERIT, |(f, g)| self.lagrangian.merit(*f, g))
+        e.value.as_ref().map_or(self.failed, |(f, g)| self.lagrangian.merit(*f, g))
     }
 }
 
@@ -302,8 +347,7 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
     let search = Search { problem, options, cache: Mutex::new(BTreeMap::new()), history: Mutex::new(Vec::new()) };
     let n = options.start.len();
     let mut z = search.z_of(&options.start);
-    let mut lagrangian = AugmentedLagrangian::new(options.penalty);
-    for outer in 0..options.outer_iterations {
+    let lagrangian = outer_loop(options.penalty, options.outer_iterations, |outer, lagrangian| {
         let step = options.initial_step / (outer + 1) as f64;
         let simplex: Vec<Vec<f64>> = std::iter::once(z.clone())
             .chain((0..n).map(|i| {
@@ -313,31 +357,29 @@ pub fn minimize<P: Problem>(problem: &P, options: &MinimizeOptions) -> Minimum {
             }))
             .collect();
         let xs: Vec<Vec<f64>> = simplex.iter().map(|p| search.x_of(p)).collect();
-        let Some(indices) = search.evaluate_all(&xs, outer, options.max_evaluations) else { break };
+        let Some(indices) = search.evaluate_all(&xs, outer, options.max_evaluations) else { return OuterStep::Stop };
         // Each outer iteration gets an equal share of the remaining budget (at least two
         // simplices' worth); the solver's first evaluations (the simplex) come from the cache.
         let first_new = search.evaluations();
         let share = (options.max_evaluations - first_new) / (options.outer_iterations - outer);
         let limit = first_new + share.max(2 * (n + 1));
-        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit };
+        let failed = failed_merit(search.evaluation(indices[0]).value.map(|(f, g)| lagrangian.merit(f, &g)));
+        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit, failed };
         let solver = NelderMead::new(simplex.clone()).with_sd_tolerance(options.sd_tolerance);
-        let Ok(solver) = solver else { break };
+        let Ok(solver) = solver else { return OuterStep::Stop };
         let run = Executor::new(merit, solver).configure(|s| s.max_iters(1000)).run();
         // The point this outer iteration ends on: the lowest merit among its evaluations.
-        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit };
+        let merit = Merit { search: &search, lagrangian: lagrangian.clone(), outer, limit, failed };
         let history = search.history.lock().map(|h| h.clone()).unwrap_or_default();
         let candidates = indices.iter().copied().chain(first_new..history.len());
         let Some(end) = candidates.min_by(|&a, &b| merit.of(&history[a]).partial_cmp(&merit.of(&history[b])).unwrap_or(std::cmp::Ordering::Equal))
         else {
-            break;
+            return OuterStep::Stop;
         };
         z = search.z_of(&history[end].x);
-        let Some((_, g)) = &history[end].value else { break };
-        lagrangian.update(g);
-        if run.is_err() && search.evaluations() + n + 1 > options.max_evaluations {
-            break;
-        }
-    }
+        let Some((_, g)) = &history[end].value else { return OuterStep::Stop };
+        OuterStep::Update { g: g.clone(), last: run.is_err() && search.evaluations() + n + 1 > options.max_evaluations }
+    });
     let history = search.history.into_inner().unwrap_or_default();
     let best = best_index(&history).unwrap_or(0);
     Minimum { history, best, multipliers: lagrangian.multipliers }
@@ -387,5 +429,26 @@ mod tests {
         // The violation fell by less than a factor of 4: the penalty grows.
         al.update(&[0.2, -0.5]);
         assert_eq!(al.penalty, 100.0);
+    }
+
+    /// The outer loop updates only on `Update`, stops on `Stop` or a last update, and a failed
+    /// point's merit lies above its start's.
+    #[test]
+    fn outer_loop_updates_repeats_and_stops_as_asked() {
+        let mut calls = Vec::new();
+        let al = outer_loop(10.0, 10, |i, al| {
+            calls.push((i, al.multipliers.clone()));
+            match i {
+                0 => OuterStep::Repeat,
+                1 => OuterStep::Update { g: vec![0.5], last: false },
+                _ => OuterStep::Update { g: vec![0.1], last: true },
+            }
+        });
+        assert_eq!(calls, [(0, vec![]), (1, vec![]), (2, vec![5.0])]);
+        assert_eq!(al.multipliers, [6.0]);
+        assert_eq!(outer_loop(10.0, 10, |_, _| OuterStep::Stop).multipliers, Vec::<f64>::new());
+        for start in [-3.0, 0.0, 0.97, 1e5] {
+            assert!(failed_merit(Some(start)) > start.abs(), "{start}");
+        }
     }
 }

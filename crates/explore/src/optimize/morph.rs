@@ -2,10 +2,11 @@
 //! theta0 whose nodes move linearly with the parameters, X(theta) = X0 + sum_j (theta_j -
 //! theta0_j) V_j, so that the topology is kept and compliance has its adjoint shape gradient
 //! ([`compliance_shape_gradient`]). The velocities V_j come from central differences of the limit
-//! surface (every limit vertex), interpolated to the FE boundary nodes at their closest points
+//! surface (every limit vertex; the steps kept inside the bounds), interpolated to the FE boundary nodes at their closest points
 //! and extended into the interior by a pseudo-elastic solve with the boundary prescribed (the
 //! usual mesh-morphing extension; Samareh 2001, AIAA 2001-2529, section 4). Loads and fixed DOFs
-//! stay those of the start mesh (the nodal force vector frozen).
+//! stay those of the start mesh (the nodal force vector frozen). The model also holds the exact
+//! containment and surface volume of the design it was built at (what Nelder-Mead measures).
 
 use std::time::Instant;
 
@@ -22,7 +23,7 @@ use medialcad_mesh::progress::NoProgress;
 use medialcad_mesh::TriMesh;
 
 use super::design::Designer;
-use crate::containment::SpaceShape;
+use crate::containment::{containment, Containment, SpaceShape};
 use crate::ExploreError;
 
 /// Central-difference step of the limit-surface velocities, as a fraction of each range.
@@ -58,6 +59,12 @@ pub struct MorphModel {
     pub element_size: f64,
     /// Whether its FE surface was rebuilt by contouring.
     pub contoured: bool,
+    /// Exact containment of the design at theta0 joined to the measured bodies (sampled, as
+    /// Nelder-Mead measures it).
+    pub containment: Containment,
+    /// Signed volume of that design surface (Nelder-Mead's V; the morphed figures use the tet
+    /// mesh's).
+    pub design_volume: f64,
     materials: Vec<Material>,
     solve_options: SolveOptions,
 }
@@ -69,10 +76,17 @@ pub struct MorphBuild {
     pub theta: Vec<f64>,
     /// Wall time of the build (limit surfaces, FE mesh, velocity extension).
     pub build_s: f64,
+    /// Nodes of the FE mesh.
     pub nodes: usize,
+    /// Elements of the FE mesh.
     pub elements: usize,
-    /// Nodes on the FE mesh's boundary, and those of them that follow the limit surface.
+    /// Whether its FE surface was rebuilt by contouring.
+    pub contoured: bool,
+    /// Exact outside volume fraction of the design it was built at.
+    pub outside_fraction: f64,
+    /// Nodes on the FE mesh's boundary.
     pub boundary_nodes: usize,
+    /// Boundary nodes that follow the limit surface.
     pub moving_nodes: usize,
     /// Moving nodes farther than 0.05 element sizes from the limit surface (the remeshed FE
     /// surface's offset).
@@ -109,17 +123,19 @@ fn morph_error(what: String) -> ExploreError {
 }
 
 impl MorphModel {
-    /// Builds the model of `designer`'s design at `theta0`; `ranges` are the parameters' ranges
-    /// (max - min) for the velocity steps. Fails when a parameter changes the limit surface's
-    /// topology, when the FE part cannot be meshed, or when the extension solve fails.
-    pub fn build(designer: &Designer, theta0: &[f64], ranges: &[f64]) -> Result<MorphModel, ExploreError> {
+    /// Builds the model of `designer`'s design at `theta0` within the parameters' bounds
+    /// `lower` and `upper` (the velocity steps are [`VELOCITY_STEP`] of each range, one-sided
+    /// next to a bound). Fails when a parameter changes the limit surface's topology, when the FE
+    /// part cannot be meshed, or when the extension solve fails.
+    pub fn build(designer: &Designer, theta0: &[f64], lower: &[f64], upper: &[f64]) -> Result<MorphModel, ExploreError> {
         let limit = designer.build(theta0)?.limit;
         let mut limit_velocities = Vec::with_capacity(theta0.len());
-        for (j, range) in ranges.iter().enumerate() {
-            let d = VELOCITY_STEP * range;
-            let shifted = |sign: f64| -> Result<TriMesh, ExploreError> {
+        for j in 0..theta0.len() {
+            let d = VELOCITY_STEP * (upper[j] - lower[j]);
+            let (high, low) = ((theta0[j] + d).min(upper[j]), (theta0[j] - d).max(lower[j]));
+            let shifted = |value: f64| -> Result<TriMesh, ExploreError> {
                 let mut theta = theta0.to_vec();
-                theta[j] += sign * d;
+                theta[j] = value;
                 let l = designer.build(&theta)?.limit;
                 if l.positions.len() != limit.positions.len() || l.triangles != limit.triangles {
                     return Err(morph_error(format!(
@@ -129,10 +145,11 @@ impl MorphModel {
                 }
                 Ok(l)
             };
-            let (plus, minus) = (shifted(1.0)?, shifted(-1.0)?);
-            limit_velocities.push(plus.positions.iter().zip(&minus.positions).map(|(p, m)| (*p - *m) / (2.0 * d)).collect::<Vec<DVec3>>());
+            let (plus, minus) = (shifted(high)?, shifted(low)?);
+            limit_velocities.push(plus.positions.iter().zip(&minus.positions).map(|(p, m)| (*p - *m) / (high - low)).collect::<Vec<DVec3>>());
         }
         let part = crate::union::part_solid("design", &limit, designer.bodies, designer.trim, Some(designer.left_out))?;
+        let contained = containment(&part.union, designer.space, designer.containment_samples);
         let fe = crate::run::fe_mesh(&designer.model, &part.solid, designer.element_size, designer.surface, &NoProgress)?;
         let meshed = fe.model;
         let mesh = &meshed.mesh.mesh;
@@ -177,6 +194,8 @@ impl MorphModel {
             anchors,
             element_size: designer.element_size,
             contoured: fe.contoured,
+            containment: contained,
+            design_volume: part.union.signed_volume(),
             materials,
             solve_options,
         })
@@ -190,6 +209,8 @@ impl MorphModel {
             build_s,
             nodes: self.meshed.mesh.mesh.nodes.len(),
             elements: self.meshed.mesh.mesh.n_elements(),
+            contoured: self.contoured,
+            outside_fraction: self.containment.outside_fraction,
             boundary_nodes: self.boundary_nodes,
             moving_nodes: self.moving_nodes.len(),
             moving_beyond_0_05h: self.moving_distances.iter().filter(|&&d| d > 0.05 * h).count(),
@@ -213,7 +234,7 @@ impl MorphModel {
         let start = Instant::now();
         let mesh = self.morphed(theta);
         if let Some(e) = (0..mesh.n_elements()).find(|&e| mesh.element_volume(e) <= 0.0) {
-            return Err(morph_error(format!("element {e} is inverted at this point (a rebuild is needed)")));
+            return Err(morph_error(format!("element {e} of the morphed mesh is inverted at this point (the step is too long for this morph model)")));
         }
         let max_move = mesh.nodes.iter().zip(&self.meshed.mesh.mesh.nodes).map(|(a, b)| a.distance(*b)).fold(0.0, f64::max);
         let k = assemble_stiffness(&mesh, &self.materials)?;
