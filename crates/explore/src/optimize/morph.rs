@@ -5,7 +5,10 @@
 //! surface (every limit vertex; the steps kept inside the bounds), interpolated to the FE boundary nodes at their closest points
 //! and extended into the interior by a pseudo-elastic solve with the boundary prescribed (the
 //! usual mesh-morphing extension; Samareh 2001, AIAA 2001-2529, section 4). Loads and fixed DOFs
-//! stay those of the start mesh (the nodal force vector frozen). The model also holds the exact
+//! stay those of the start mesh (the nodal force vector frozen): fixed and loaded boundary nodes
+//! that lie on the limit surface move with it like the others (on the cantilever, whose FE part
+//! is the limit surface alone, every boundary node does, sliding within the clamped box faces),
+//! their DOFs and forces unchanged. The model also holds the exact
 //! containment and surface volume of the design it was built at (what Nelder-Mead measures).
 
 use std::time::Instant;
