@@ -216,6 +216,8 @@ start = 0.1
     let models = json.matches("\"build_s\"").count();
     let built = rows.iter().filter(|r| r[col("mesh")] == "built").count();
     assert!(models >= 2 && rows.len() + models <= 40 && built >= models, "{} rows ({built} built) on {models} models", rows.len());
+    // The run ends on a build at its last best point, which the report evaluates.
+    assert_eq!(rows.last().unwrap()[col("mesh")], "built", "the last row is not on a built mesh");
     assert!(json.contains("\"method\": \"lbfgs-morph\"") && json.contains("contoured_evaluations") && json.contains("lbfgs_terminations"), "{json}");
     let table = std::fs::read_to_string(out.join("table.md")).unwrap();
     assert!(table.contains("L-BFGS") && table.contains("contoured FE surface"), "{table}");
