@@ -440,6 +440,7 @@ impl OptimizationRun {
 struct Timings {
     method: Method,
     evaluations: usize,
+    /// Evaluations run at once (lbfgs-morph: 1, whatever the study file says).
     parallel_evaluations: usize,
     optimization_wall_s: f64,
     mean_evaluation_s: f64,
@@ -570,7 +571,7 @@ pub fn run_optimization(context: &StudyContext, spec: &OptimizationSpec, progres
     let timings = Timings {
         method: spec.method,
         evaluations: found.history.len(),
-        parallel_evaluations: spec.parallel_evaluations,
+        parallel_evaluations: if morph { 1 } else { spec.parallel_evaluations },
         optimization_wall_s: wall,
         mean_evaluation_s: times.iter().sum::<f64>() / times.len().max(1) as f64,
         mean_stage_s: stages.map(|s| s / times.len().max(1) as f64),
