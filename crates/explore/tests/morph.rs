@@ -9,7 +9,7 @@ mod common;
 
 use std::sync::atomic::AtomicUsize;
 
-use common::{repo, write_study};
+use common::{plate_coarse_dir, write_study, CsvTable, PLATE_VARIABLES};
 use glam::DVec3;
 use medialcad_explore::containment::SpaceShape;
 use medialcad_explore::optimize::design::{CoarseFe, Designer, ParameterKind, Target};
@@ -35,16 +35,6 @@ model = "plate_coarse.toml"
 enabled = false
 "#;
 
-/// The plate study's folder with its FE model at 6 mm Tet4.
-fn plate_dir(name: &str) -> std::path::PathBuf {
-    let dir = repo().join("target").join("study-tests").join(name);
-    let model = std::fs::read_to_string(repo().join("fe_models/plate_holes.toml")).unwrap();
-    let coarse = model.replace("element = \"tet10\"", "element = \"tet4\"").replace("target_size = 3.0", "target_size = 6.0");
-    assert!(coarse.contains("tet4") && coarse.contains("6.0"));
-    write_study(&dir, "plate_coarse.toml", &coarse);
-    dir
-}
-
 /// Radius scale of all groups and rim scale of the sheets, as the plate optimization test.
 fn targets() -> Vec<Target> {
     vec![Target { kind: ParameterKind::RadiusScale, groups: "all".into() }, Target { kind: ParameterKind::RimScale, groups: "sheet*".into() }]
@@ -57,7 +47,7 @@ const THETA0: [f64; 2] = [0.9, 0.1];
 
 #[test]
 fn morph_model_gradients_match_central_differences_and_its_boundary_follows_the_limit_surface() {
-    let dir = plate_dir("morph-model");
+    let dir = plate_coarse_dir("morph-model");
     let study = load_study(&write_study(&dir, "plate.toml", PLATE)).unwrap();
     let options = reconstruct_options(&study).unwrap();
     let mesh = read_tri_mesh(&study.study.proposal.file).unwrap();
@@ -171,7 +161,7 @@ fn morph_model_gradients_match_central_differences_and_its_boundary_follows_the_
 
 #[test]
 fn a_study_with_lbfgs_morph_lowers_the_objective_and_unknown_methods_are_rejected() {
-    let dir = plate_dir("morph-study");
+    let dir = plate_coarse_dir("morph-study");
     let optimization = r#"
 [optimization]
 method = "lbfgs-morph"
@@ -179,45 +169,28 @@ objective = "sum_k"
 max_evaluations = 40
 outside_tolerance = 0.03
 fe = { element_size = 6.0, element = "tet4" }
-
-[[optimization.variable]]
-kind = "radius_scale"
-groups = "all"
-min = 0.8
-max = 1.25
-start = 0.9
-
-[[optimization.variable]]
-kind = "rim_scale"
-groups = "sheet*"
-min = 0.02
-max = 0.5
-start = 0.1
 "#;
+    let optimization = format!("{optimization}{PLATE_VARIABLES}");
     let bad = write_study(&dir, "bad.toml", &format!("{PLATE}{}", optimization.replace("lbfgs-morph", "lbfgs")));
     let e = load_study(&bad).unwrap_err().to_string();
     assert!(e.contains("lbfgs"), "{e}");
     let study = load_study(&write_study(&dir, "plate_morph.toml", &format!("{PLATE}{optimization}"))).unwrap();
     let report = run_study(&study, &dir, &NoProgress).unwrap();
     let out = dir.join("plate_morph");
-    let csv = std::fs::read_to_string(out.join("optimization.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    let value = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
-    let start = value(&rows[0], "objective");
-    let best = rows.iter().filter(|r| r[col("feasible")] == "true" && r[col("mesh")] == "built").map(|r| value(r, "objective")).fold(f64::INFINITY, f64::min);
+    let csv = CsvTable::read(&out.join("optimization.csv"));
+    let rows = &csv.rows;
+    let start = csv.value(&rows[0], "objective");
+    let best = rows.iter().filter(|r| csv.field(r, "feasible") == "true" && csv.field(r, "mesh") == "built").map(|r| csv.value(r, "objective")).fold(f64::INFINITY, f64::min);
     eprintln!("plate lbfgs-morph: {} evaluations, objective at the start {start}, best feasible {best}", rows.len());
     assert!(best < start, "best {best} vs start {start}");
     // Morph models are rebuilt as the run goes, each build counts against the budget, and each
     // model's start row is on its built mesh.
     let json = std::fs::read_to_string(out.join("optimization.json")).unwrap();
     let models = json.matches("\"build_s\"").count();
-    let built = rows.iter().filter(|r| r[col("mesh")] == "built").count();
+    let built = rows.iter().filter(|r| csv.field(r, "mesh") == "built").count();
     assert!(models >= 2 && rows.len() + models <= 40 && built >= models, "{} rows ({built} built) on {models} models", rows.len());
     // The run ends on a build at its last best point, which the report evaluates.
-    assert_eq!(rows.last().unwrap()[col("mesh")], "built", "the last row is not on a built mesh");
+    assert_eq!(csv.field(rows.last().unwrap(), "mesh"), "built", "the last row is not on a built mesh");
     assert!(json.contains("\"method\": \"lbfgs-morph\"") && json.contains("contoured_evaluations") && json.contains("lbfgs_terminations"), "{json}");
     let table = std::fs::read_to_string(out.join("table.md")).unwrap();
     assert!(table.contains("L-BFGS") && table.contains("contoured FE surface"), "{table}");

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{repo, write_study};
+use common::{plate_coarse_dir, repo, write_study, CsvTable, PLATE_VARIABLES};
 use medialcad_explore::optimize::design::glob_match;
 use medialcad_explore::optimize::minimize::{minimize, MinimizeOptions, Problem};
 use medialcad_explore::{load_study, run_study};
@@ -116,8 +116,8 @@ fn a_group_glob_that_selects_nothing_is_an_error_before_any_fe() {
     assert!(!dir.join("glob").join("fe_proposal").exists(), "FE ran before the check");
 }
 
-/// The plate study with a cheap optimization (coarse Tet4 evaluations) and a two-variant sweep.
-/// The radius scale starts at 0.9, a thinner plate than the proposal: every thickening up to the
+/// The plate study's cheap optimization (coarse Tet4 evaluations; its variables are
+/// [`PLATE_VARIABLES`], its two-variant sweep [`PLATE_SWEEP`]). The radius scale starts at 0.9, a thinner plate than the proposal: every thickening up to the
 /// design-space faces (3 % of V outside) lowers k.
 /// Kept non-design slabs are off: at the test's 6 mm remeshing a 1.5 mm slab on the plate faces
 /// cannot be resolved, and the optimizer, not the union, is under test here.
@@ -131,22 +131,10 @@ max_evaluations = 20
 outside_tolerance = 0.03
 fe = { element_size = 6.0, element = "tet4" }
 parallel_evaluations = 2
+"#;
 
-[[optimization.variable]]
-kind = "radius_scale"
-groups = "all"
-min = 0.8
-max = 1.25
-start = 0.9
-
-# The plate is a slab: its rims lie on the outline, so their reach is a small fraction of r.
-[[optimization.variable]]
-kind = "rim_scale"
-groups = "sheet*"
-min = 0.02
-max = 0.5
-start = 0.1
-
+/// The sweep of the plate optimization study.
+const PLATE_SWEEP: &str = r#"
 [sweep]
 fe = { element_size = 6.0, element = "tet4" }
 parallel_evaluations = 2
@@ -161,13 +149,9 @@ fn read(path: &Path) -> Vec<u8> {
 
 #[test]
 fn plate_optimization_improves_within_limits_and_reruns_identically() {
-    let dir = repo().join("target").join("study-tests").join("optimize-plate");
     // The plate's FE model at 6 mm Tet4 throughout, to keep the test cheap.
-    let model = std::fs::read_to_string(repo().join("fe_models/plate_holes.toml")).unwrap();
-    let coarse = model.replace("element = \"tet10\"", "element = \"tet4\"").replace("target_size = 3.0", "target_size = 6.0");
-    assert!(coarse.contains("tet4") && coarse.contains("6.0"));
-    write_study(&dir, "plate_coarse.toml", &coarse);
-    let study_text = format!("{PLATE}{PLATE_OPTIMIZATION}").replace("../../../fe_models/plate_holes.toml", "plate_coarse.toml");
+    let dir = plate_coarse_dir("optimize-plate");
+    let study_text = format!("{PLATE}{PLATE_OPTIMIZATION}{PLATE_VARIABLES}{PLATE_SWEEP}").replace("../../../fe_models/plate_holes.toml", "plate_coarse.toml");
     let path = write_study(&dir, "plate_opt.toml", &study_text);
     let study = load_study(&path).unwrap();
     let progress = medialcad_mesh::progress::NoProgress;
@@ -176,22 +160,18 @@ fn plate_optimization_improves_within_limits_and_reruns_identically() {
     let out = first.join("plate_opt");
 
     // optimization.csv: the start is evaluation 0; the best feasible row beats it.
-    let csv = String::from_utf8(read(&out.join("optimization.csv"))).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{name} in {header:?}"));
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let csv = CsvTable::read(&out.join("optimization.csv"));
+    let rows = &csv.rows;
     assert!(rows.len() >= 3 && rows.len() <= 20, "{} evaluations", rows.len());
-    let value = |r: &Vec<&str>, name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
-    for r in &rows {
-        let (s, rim) = (value(r, "radius_scale:all"), value(r, "rim_scale:sheet*"));
+    for r in rows {
+        let (s, rim) = (csv.value(r, "radius_scale:all"), csv.value(r, "rim_scale:sheet*"));
         assert!((0.8..=1.25).contains(&s) && (0.02..=0.5).contains(&rim), "{r:?}");
-        if r[col("feasible")] == "true" {
-            assert!(value(r, "outside_volume_fraction") <= 0.03, "{r:?}");
+        if csv.field(r, "feasible") == "true" {
+            assert!(csv.value(r, "outside_volume_fraction") <= 0.03, "{r:?}");
         }
     }
-    let start = value(&rows[0], "objective");
-    let best = rows.iter().filter(|r| r[col("feasible")] == "true").map(|r| value(r, "objective")).fold(f64::INFINITY, f64::min);
+    let start = csv.value(&rows[0], "objective");
+    let best = rows.iter().filter(|r| csv.field(r, "feasible") == "true").map(|r| csv.value(r, "objective")).fold(f64::INFINITY, f64::min);
     eprintln!("plate optimization: {} evaluations, objective at the start {start}, best feasible {best}", rows.len());
     assert!(best < start, "best feasible objective {best} vs start {start}");
 

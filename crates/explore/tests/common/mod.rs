@@ -25,3 +25,60 @@ file = "../../fe_models/cantilever_box.stl"
 [fe]
 model = "../../fe_models/cantilever_box.toml"
 "#;
+
+/// `target/study-tests/NAME` with the plate's FE model (`fe_models/plate_holes.toml`) at 6 mm
+/// Tet4 written as `plate_coarse.toml`, for cheap optimization runs of the plate study.
+pub fn plate_coarse_dir(name: &str) -> PathBuf {
+    let dir = repo().join("target").join("study-tests").join(name);
+    let model = std::fs::read_to_string(repo().join("fe_models/plate_holes.toml")).unwrap();
+    let coarse = model.replace("element = \"tet10\"", "element = \"tet4\"").replace("target_size = 3.0", "target_size = 6.0");
+    assert!(coarse.contains("tet4") && coarse.contains("6.0"));
+    write_study(&dir, "plate_coarse.toml", &coarse);
+    dir
+}
+
+/// The plate optimization's variables: the radius scale of all groups from 0.9 (a thinner plate
+/// than the proposal) and the rim scale of the sheets (the plate is a slab: its rims lie on the
+/// outline, so their reach is a small fraction of r).
+pub const PLATE_VARIABLES: &str = r#"
+[[optimization.variable]]
+kind = "radius_scale"
+groups = "all"
+min = 0.8
+max = 1.25
+start = 0.9
+
+[[optimization.variable]]
+kind = "rim_scale"
+groups = "sheet*"
+min = 0.02
+max = 0.5
+start = 0.1
+"#;
+
+/// A CSV file with a header line (e.g. `optimization.csv`), its fields by column name.
+pub struct CsvTable {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+impl CsvTable {
+    /// Reads `path` (panics with the path on failure).
+    pub fn read(path: &Path) -> CsvTable {
+        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut lines = text.lines().map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+        let header = lines.next().unwrap_or_default();
+        CsvTable { header, rows: lines.collect() }
+    }
+
+    /// The field `name` of `row`.
+    pub fn field<'a>(&self, row: &'a [String], name: &str) -> &'a str {
+        let col = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name} in {:?}", self.header));
+        &row[col]
+    }
+
+    /// The field `name` of `row` as a number (NaN when it is not one, e.g. "failed").
+    pub fn value(&self, row: &[String], name: &str) -> f64 {
+        self.field(row, name).parse().unwrap_or(f64::NAN)
+    }
+}
