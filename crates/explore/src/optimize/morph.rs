@@ -178,13 +178,34 @@ impl MorphModel {
         let materials = meshed.materials();
         let solve_options = SolveOptions { solver: designer.model.solver.choice(), ..SolveOptions::default() };
         let k = assemble_stiffness(mesh, &materials)?;
-        let zero = vec![vec![0.0; 3 * mesh.nodes.len()]];
-        let mut velocities = Vec::with_capacity(theta0.len());
-        for v in &boundary_velocity {
-            let prescribed: Vec<(usize, f64)> = boundary_nodes.iter().zip(v).flat_map(|(&n, v)| (0..3).map(move |c| (3 * n as usize + c, v[c]))).collect();
-            let solution = solve(&k, &mesh.nodes, &zero, &prescribed, &solve_options)?;
-            velocities.push(solution.displacements[0].chunks(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect());
-        }
+        // One factorization for every parameter: with the boundary velocities b_j as vectors
+        // (zero off the boundary), the interior solves K_ff v_f = -(K b_j)_f with the boundary
+        // held at zero, and v_j = v + b_j.
+        let boundary: Vec<Vec<f64>> = boundary_velocity
+            .iter()
+            .map(|v| {
+                let mut b = vec![0.0; 3 * mesh.nodes.len()];
+                boundary_nodes.iter().zip(v).for_each(|(&n, v)| b[3 * n as usize..3 * n as usize + 3].copy_from_slice(&v.to_array()));
+                b
+            })
+            .collect();
+        let loads: Vec<Vec<f64>> = boundary
+            .iter()
+            .map(|b| {
+                let mut f = vec![0.0; b.len()];
+                k.mul_vec(b, &mut f);
+                f.iter_mut().for_each(|x| *x = -*x);
+                f
+            })
+            .collect();
+        let held: Vec<(usize, f64)> = boundary_nodes.iter().flat_map(|&n| (0..3).map(move |c| (3 * n as usize + c, 0.0))).collect();
+        let solution = solve(&k, &mesh.nodes, &loads, &held, &solve_options)?;
+        let velocities = solution
+            .displacements
+            .iter()
+            .zip(&boundary)
+            .map(|(u, b)| u.chunks(3).zip(b.chunks(3)).map(|(u, b)| DVec3::new(u[0] + b[0], u[1] + b[1], u[2] + b[2])).collect())
+            .collect();
         let boundary_faces = meshed.mesh.faces.iter().map(|f| f.corners).collect();
         Ok(MorphModel {
             theta0: theta0.to_vec(),
