@@ -25,14 +25,22 @@ use crate::progress::{NoProgress, Progress};
 use crate::{MeshError, TriMesh};
 
 pub use keep_volume::{VolumeOffset, VolumeRecord};
-pub use target::default_target_length;
+pub use target::{default_target_length, deviation};
+use target::{refined_length, MAX_REFINEMENTS};
 
 /// Settings of [`isotropic_remesh`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RemeshOptions {
     /// Target edge length L; `None`: [`default_target_length`] (median thickness / 3, clamped
-    /// to [diagonal / 2000, diagonal / 20]).
+    /// to [diagonal / 2000, diagonal / 20]), refined until the remesh follows the input within
+    /// [`RemeshOptions::max_deviation`].
     pub target_edge_length: Option<f64>,
+    /// Accuracy of the default length, as a fraction of the input's bounding-box diagonal: a
+    /// remesh at the default L whose [`deviation`] from the input exceeds it is redone at a
+    /// shorter L (0.9 L sqrt(tolerance / deviation), the chord sagitta's scaling, at least L / 2
+    /// per step, at most 4 times, not below diagonal / 2000). Default 0.005: a sixth of issue 4's 3 % reconstruction tolerance, so the remesh
+    /// the medial axis and the cage are built on stays well inside it. Unused with a given L.
+    pub max_deviation: f64,
     /// Split-collapse-flip-relax rounds.
     pub iterations: usize,
     /// Edges whose dihedral angle exceeds this (degrees) are kept as sharp features.
@@ -92,6 +100,7 @@ impl Default for RemeshOptions {
     fn default() -> Self {
         Self {
             target_edge_length: None,
+            max_deviation: 0.005,
             iterations: 8,
             feature_angle_deg: 45.0,
             adaptive: None,
@@ -107,6 +116,10 @@ pub struct Remeshed {
     pub mesh: TriMesh,
     /// The target edge length L used (given or the default rule's).
     pub target_edge_length: f64,
+    /// With the default L: the remesh's [`deviation`] from the input (length units), within
+    /// [`RemeshOptions::max_deviation`] of the diagonal unless refinement stopped at its limits;
+    /// `None` with a given L (not measured).
+    pub deviation: Option<f64>,
     /// Volumes of the input, the remeshed surface and its volume-keeping offset, and whether
     /// the offset was kept ([`RemeshOptions::keep_volume`]).
     pub volume: VolumeRecord,
@@ -153,17 +166,6 @@ pub fn isotropic_remesh_with_progress(
             options.feature_angle_deg
         )));
     }
-    let mut work = halfedge::HalfedgeMesh::from_trimesh(mesh)?;
-    let surface = TriangleBvh::new(mesh);
-    let l = match options.target_edge_length {
-        Some(l) if l.is_finite() && l > 0.0 => l,
-        Some(l) => {
-            return Err(MeshError::InvalidOption(format!(
-                "target edge length {l} is not positive"
-            )))
-        }
-        None => default_target_length(mesh, &surface),
-    };
     if let Some(a) = options.adaptive {
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !positive(a.max_error) || !positive(a.min_edge_length) {
@@ -173,6 +175,54 @@ pub fn isotropic_remesh_with_progress(
             )));
         }
     }
+    let work = halfedge::HalfedgeMesh::from_trimesh(mesh)?;
+    match options.target_edge_length {
+        Some(l) if l.is_finite() && l > 0.0 => Ok(remesh_at(mesh, work, options, l, progress)),
+        Some(l) => Err(MeshError::InvalidOption(format!("target edge length {l} is not positive"))),
+        None => remesh_to_tolerance(mesh, &work, options, progress),
+    }
+}
+
+/// The default path: remesh at [`default_target_length`], then at [`refined_length`] while the
+/// [`deviation`] exceeds [`RemeshOptions::max_deviation`] of the diagonal (at most
+/// [`MAX_REFINEMENTS`] times, not below diagonal / 2000).
+fn remesh_to_tolerance(
+    mesh: &TriMesh,
+    work: &halfedge::HalfedgeMesh,
+    options: &RemeshOptions,
+    progress: &dyn Progress,
+) -> Result<Remeshed, MeshError> {
+    if !(options.max_deviation.is_finite() && options.max_deviation > 0.0) {
+        return Err(MeshError::InvalidOption(format!(
+            "largest deviation {} is not a positive fraction of the diagonal",
+            options.max_deviation
+        )));
+    }
+    let tolerance = options.max_deviation * mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+    let shortest = target::shortest_default_length(mesh);
+    let mut l = default_target_length(mesh, &TriangleBvh::new(mesh));
+    let mut refinements = 0;
+    loop {
+        let mut out = remesh_at(mesh, work.clone(), options, l, progress);
+        let d = deviation(mesh, &out.mesh);
+        out.deviation = Some(d);
+        if d <= tolerance || l <= shortest || refinements == MAX_REFINEMENTS {
+            return Ok(out);
+        }
+        l = refined_length(l, d, tolerance, shortest);
+        refinements += 1;
+    }
+}
+
+/// One remesh of `mesh` (as the halfedge mesh `work`) at target length `l` (validated options).
+fn remesh_at(
+    mesh: &TriMesh,
+    mut work: halfedge::HalfedgeMesh,
+    options: &RemeshOptions,
+    l: f64,
+    progress: &dyn Progress,
+) -> Remeshed {
+    let surface = TriangleBvh::new(mesh);
     work.reference_normal = vertex_normals(mesh);
     let (lines, line_normals) = features::mark_features(&mut work, options.feature_angle_deg);
     let sizing = options.adaptive.map(|a| {
@@ -221,5 +271,5 @@ pub fn isotropic_remesh_with_progress(
     };
     progress.end();
     let volume = VolumeRecord { input: mesh.signed_volume(), remeshed: remeshed_volume, offset };
-    Ok(Remeshed { mesh: out, target_edge_length: l, volume })
+    Remeshed { mesh: out, target_edge_length: l, deviation: None, volume }
 }

@@ -1,6 +1,6 @@
-//! The default target edge length.
+//! The default target edge length and the accuracy rule that refines it.
 
-use crate::geometry::{sampled_median_thickness, TriangleBvh};
+use crate::geometry::{hausdorff_sampled, sampled_median_thickness, TriangleBvh};
 use crate::TriMesh;
 
 /// Surface samples used to measure the median thickness.
@@ -9,13 +9,68 @@ const THICKNESS_SAMPLES: usize = 4096;
 const THICKNESS_SEED: u64 = 0x5EED;
 /// Edges across the median member thickness.
 const EDGES_ACROSS_THICKNESS: f64 = 3.0;
+/// Area samples per direction of the deviation measure (besides every vertex).
+const DEVIATION_SAMPLES: usize = 20_000;
+/// Fixed seed of those samples.
+const DEVIATION_SEED: u64 = 0xDE71;
+/// Most refinements of the default length before the remesh is returned as it is.
+pub const MAX_REFINEMENTS: usize = 4;
+/// Margin on the sagitta estimate of the length that meets the tolerance (so every step
+/// shortens L by at least a tenth).
+const REFINE_MARGIN: f64 = 0.9;
+/// Largest refinement in one step (a factor on L).
+const SMALLEST_STEP: f64 = 0.5;
 
 /// Default target edge length: median local thickness / 3 (about three edges across a typical
-/// member), clamped to [diagonal / 2000, diagonal / 20] of the bounding box; the mean input edge
-/// length (clamped the same way) when no thickness can be measured (open mesh).
+/// member), clamped to [`shortest_default_length`, diagonal / 20]; the mean input edge length
+/// (clamped the same way) when no thickness can be measured (open mesh).
 pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
-    let diag = mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+    let diag = diagonal(mesh);
     let raw = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
         .map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
-    raw.clamp(diag / 2000.0, diag / 20.0)
+    raw.clamp(shortest_default_length(mesh), diag / 20.0)
+}
+
+/// Shortest length the default rule and its refinement use: diagonal / 2000.
+pub fn shortest_default_length(mesh: &TriMesh) -> f64 {
+    diagonal(mesh) / 2000.0
+}
+
+/// Deviation of a remesh from its input: the larger one-sided sampled distance, each way
+/// (Metro: area-weighted samples plus the vertices, [`hausdorff_sampled`]), seeded.
+pub fn deviation(input: &TriMesh, remeshed: &TriMesh) -> f64 {
+    hausdorff_sampled(input, remeshed, DEVIATION_SAMPLES, DEVIATION_SEED).max
+}
+
+/// The next default length after a remesh at `l` deviated by `deviation` above `tolerance`:
+/// chords deviate by their sagitta, which grows as L^2 (L^2 / 8R on a radius R), so
+/// L sqrt(tolerance / deviation) just meets it; 0.9 of that (below 0.9 L since the deviation
+/// exceeds the tolerance), at least L / 2 per step (deviations at cut creases shrink only as
+/// L), and not below `shortest`.
+pub fn refined_length(l: f64, deviation: f64, tolerance: f64, shortest: f64) -> f64 {
+    let factor = (REFINE_MARGIN * (tolerance / deviation).sqrt()).max(SMALLEST_STEP);
+    (l * factor).max(shortest)
+}
+
+fn diagonal(mesh: &TriMesh) -> f64 {
+    mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refinement_meets_a_sagitta_and_is_bounded() {
+        // A chord of a radius-R circle deviates L^2 / 8R: the refined length's sagitta meets the
+        // tolerance.
+        let (r, l, tolerance) = (5.0, 4.0, 0.1);
+        let next = refined_length(l, l * l / (8.0 * r), tolerance, 0.0);
+        assert!(next * next / (8.0 * r) <= tolerance, "{next}");
+        // Far off: at most halved; barely off: at least a tenth shorter; never below the floor.
+        assert_eq!(refined_length(l, 100.0, tolerance, 0.0), 0.5 * l);
+        let barely = refined_length(l, 1.0001 * tolerance, tolerance, 0.0);
+        assert!(barely < 0.9 * l && barely > 0.89 * l, "{barely}");
+        assert_eq!(refined_length(l, 100.0, tolerance, 3.0), 3.0);
+    }
 }
