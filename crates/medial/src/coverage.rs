@@ -104,7 +104,7 @@ pub fn uncovered_poles(
 /// Appends the `added` poles of [`uncovered_poles`] to the `welded` surface (whose edges and face
 /// counts are set) as vertices and isolated edges; returns the number of samples filled.
 pub fn add_uncovered_poles(welded: &mut Subcomplex, vor: &Voronoi, added: &UncoveredPoles) -> usize {
-    let Subcomplex { mesh, tets, face_counts } = welded;
+    let Subcomplex { mesh, tets, face_counts, .. } = welded;
     for &t in &added.tets {
         mesh.centres.push(vor.centres[t as usize]);
         mesh.radii.push(vor.radii[t as usize]);

@@ -106,9 +106,33 @@ impl Adjacency {
     }
 
     /// The edge adjacency of a triangle mesh with `n` vertices (sorted unique neighbours, the
-    /// same lists as `medialcad_mesh::topology::vertex_neighbours`).
+    /// same lists as `medialcad_mesh::topology::vertex_neighbours`): the other corners of each
+    /// vertex's triangles ([`Adjacency::cell_neighbours`]), cheaper than sorting the edges.
     pub fn from_triangles(n: usize, triangles: &[[u32; 3]]) -> Self {
-        Self::from_sorted_edges(n, &crate::types::edges_with_isolated(triangles, &[]))
+        Self::from_cells(n, triangles).cell_neighbours(triangles)
+    }
+
+    /// The pairs `[v, w]`, `v < w`, of the rows, ascending: for a symmetric adjacency its
+    /// sorted unique edges (for [`Adjacency::from_triangles`]: `types::edges_with_isolated` of
+    /// the triangles), the inverse of [`Adjacency::from_sorted_edges`]. Rows are written in
+    /// parallel, each after its entries below `v` (found by bisection in the ascending row).
+    pub fn sorted_edges(&self) -> Vec<[u32; 2]> {
+        let upper = |v: usize| {
+            let row = self.neighbours(v);
+            &row[row.partition_point(|&w| w as usize <= v)..]
+        };
+        let mut offsets = Vec::with_capacity(self.len() + 1);
+        offsets.push(0);
+        for v in 0..self.len() {
+            offsets.push(offsets[v] + upper(v).len());
+        }
+        let mut edges = vec![[0u32; 2]; offsets[self.len()]];
+        split_rows_mut(&mut edges, &offsets).into_par_iter().enumerate().with_min_len(ROW_CHUNK).for_each(|(v, out)| {
+            for (e, &w) in out.iter_mut().zip(upper(v)) {
+                *e = [v as u32, w];
+            }
+        });
+        edges
     }
 
     /// Number of vertices.
@@ -356,6 +380,8 @@ mod tests {
             assert_eq!(adj.neighbours(v), l.as_slice());
         }
         assert!(adj.neighbours(5).is_empty() && adj.neighbours(99).is_empty());
+        assert_eq!(adj.sorted_edges(), crate::types::edges_with_isolated(&tris, &[]));
+        assert_eq!(Adjacency::from_sorted_edges(6, &adj.sorted_edges()), adj);
     }
 
     #[test]

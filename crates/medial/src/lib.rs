@@ -138,28 +138,46 @@ fn stage<T>(progress: &dyn Progress, stats: &mut MedialStats, name: &'static str
 pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Progress) -> Result<MedialResult, MedialError> {
     validate(surface)?;
     let mut stats = MedialStats { samples: surface.positions.len(), ..Default::default() };
-    // The surface edges give the smoothing neighbours and the pole mesh's edges.
-    let surface_edges = types::edges_with_isolated(&surface.triangles, &[]);
-    let neighbours = graph::Adjacency::from_sorted_edges(surface.positions.len(), &surface_edges);
-    let smoothed = stage(progress, &mut stats, "pre-smoothing", || {
+    // The triangles of each vertex give the smoothing neighbours (their other corners) and the
+    // normals; the surface's sorted edges (the pole mesh's edges) follow from the neighbours.
+    let n = surface.positions.len();
+    let triangles_of = graph::Adjacency::from_cells(n, &surface.triangles);
+    let neighbours = triangles_of.cell_neighbours(&surface.triangles);
+    let mut smoothed = stage(progress, &mut stats, "pre-smoothing", || {
         TriMesh::new(
             samples::smooth_samples(&surface.positions, &neighbours, options.pre_smooth_iterations, options.pre_smoothing),
             surface.triangles.clone(),
         )
     });
-    let points = &smoothed.positions;
-    let mean_edge = mean_length(&surface.positions, &surface_edges);
-    // TetGen runs on one thread under its lock: the normals and the ray-crossing grid of the
-    // inside test, which do not need the tetrahedra, are built on the other threads meanwhile.
-    let (del, (normals, crossings)) = stage(progress, &mut stats, "delaunay", || {
+    // TetGen runs on one thread under its lock: what does not need the tetrahedra (the normals,
+    // the ray-crossing grid of the inside test, the surface edges and their mean length) is
+    // built on the other threads meanwhile.
+    let (del, ((normals, crossings), (surface_edges, mean_edge))) = stage(progress, &mut stats, "delaunay", || {
         rayon::join(
-            || delaunay::delaunay(points),
-            || rayon::join(|| samples::area_weighted_normals(&smoothed), || inside::RayCrossings::new(points, &smoothed.triangles)),
+            || delaunay::delaunay(&smoothed.positions),
+            || {
+                rayon::join(
+                    || {
+                        rayon::join(
+                            || samples::area_weighted_normals(&smoothed, &triangles_of),
+                            || inside::RayCrossings::new(&smoothed.positions, &smoothed.triangles),
+                        )
+                    },
+                    || {
+                        let edges = neighbours.sorted_edges();
+                        let mean = mean_length(&surface.positions, &edges);
+                        (edges, mean)
+                    },
+                )
+            },
         )
     });
     let del = del?;
+    let points = &smoothed.positions;
     let nearest = distance::DelaunayWalk::new(points, &del);
     let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &nearest, &crossings));
+    // The pole mesh takes over the surface's triangles (the samples keep their positions).
+    let surface_triangles = std::mem::take(&mut smoothed.triangles);
     stats.tetrahedra = del.tets.len();
     stats.inside_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Inside).count();
     stats.degenerate_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Degenerate).count();
@@ -183,13 +201,13 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
             },
             || {
                 let pole_tets = poles::inner_poles(points.len(), &del, &vor);
-                let mesh = poles::pole_mesh(points, (&surface.triangles, &surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
+                let mesh = poles::pole_mesh(points, (surface_triangles, surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
                 (pole_tets, mesh)
             },
         );
         let ((edges, counts), uncovered) = rayon::join(
             || welded.face_edges(),
-            || pole_mesh.as_ref().map(|_| coverage::uncovered_poles(&welded, &del, &vor, &pole_tets, &surface_edges, mean_edge)),
+            || pole_mesh.as_ref().map(|(poles, _)| coverage::uncovered_poles(&welded, &del, &vor, &pole_tets, &poles.edges, mean_edge)),
         );
         let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
         (welded.mesh.edges, welded.face_counts) = (edges, counts);

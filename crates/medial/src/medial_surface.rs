@@ -25,7 +25,7 @@ use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
 use crate::graph::{split_rows_mut, Adjacency};
-use crate::types::{edges_and_face_counts, MedialMesh};
+use crate::types::{fan_edges_and_face_counts, MedialMesh};
 use crate::voronoi::{VertexClass, Voronoi};
 
 /// The local vertex pairs of a tetrahedron's six edges.
@@ -174,15 +174,18 @@ pub struct Subcomplex {
     pub mesh: MedialMesh,
     /// The tetrahedron (Voronoi vertex) of each mesh vertex.
     pub tets: Vec<u32>,
-    /// The number of faces of each edge of `mesh.edges` ([`edges_and_face_counts`]).
+    /// The number of faces of each edge of `mesh.edges` ([`crate::types::edges_and_face_counts`]).
     pub face_counts: Vec<u32>,
+    /// `mesh.faces[fans[f]..fans[f + 1]]`: the fan of Voronoi face `f`.
+    pub fans: Vec<usize>,
 }
 
 impl Subcomplex {
-    /// The sorted unique edges of the faces and their face counts ([`edges_and_face_counts`]),
-    /// for `mesh.edges` and `face_counts`.
+    /// The sorted unique edges of the faces and their face counts (those of
+    /// [`crate::types::edges_and_face_counts`], by [`fan_edges_and_face_counts`] over the fans), for
+    /// `mesh.edges` and `face_counts`.
     pub fn face_edges(&self) -> (Vec<[u32; 2]>, Vec<u32>) {
-        edges_and_face_counts(&self.mesh.faces, &[])
+        fan_edges_and_face_counts(&self.mesh.faces, &self.fans)
     }
 
     /// Row `i`: the touching samples of vertex `i`, the four samples of its tetrahedron in
@@ -239,5 +242,10 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
             *tri = [id(0), id(k + 1), id(k + 2)];
         }
     });
-    Subcomplex { mesh: MedialMesh { centres, radii, edges: Vec::new(), faces, touching: Vec::new() }, tets: used, face_counts: Vec::new() }
+    Subcomplex {
+        mesh: MedialMesh { centres, radii, edges: Vec::new(), faces, touching: Vec::new() },
+        tets: used,
+        face_counts: Vec::new(),
+        fans: fan_offsets,
+    }
 }

@@ -35,14 +35,15 @@ pub fn inner_poles(n_points: usize, del: &Delaunay, vor: &Voronoi) -> Vec<Option
 }
 
 /// The raw pole mesh: vertex i is the inner pole of sample i, faces and edges are those of the
-/// `surface` (its triangles and their sorted unique edges, `types::edges_with_isolated`), touching samples are the pole tetrahedron's four samples. Samples without a pole get the mean
+/// `surface` (its triangles and their sorted unique edges, `types::edges_with_isolated`; taken
+/// over), touching samples are the pole tetrahedron's four samples. Samples without a pole get the mean
 /// of their neighbours' pole centres (repeatedly, outward from the samples that have one) with
 /// radius `radius_at(centre, touching)` (the distance to the nearest sample) and the union of their touching
 /// samples; returns the mesh and the number of such filled samples, or `None` when no sample
 /// has a pole. A surface component without any pole gets zero balls at its samples.
 pub fn pole_mesh(
     points: &[DVec3],
-    (triangles, edges): (&[[u32; 3]], &[[u32; 2]]),
+    (triangles, edges): (Vec<[u32; 3]>, Vec<[u32; 2]>),
     neighbours: &Adjacency,
     del: &Delaunay,
     vor: &Voronoi,
@@ -90,5 +91,5 @@ pub fn pole_mesh(
         }
         missing.retain(|&s| !known[s]);
     }
-    Some((MedialMesh { centres, radii, edges: edges.to_vec(), faces: triangles.to_vec(), touching }, filled))
+    Some((MedialMesh { centres, radii, edges, faces: triangles, touching }, filled))
 }

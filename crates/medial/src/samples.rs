@@ -42,11 +42,11 @@ pub fn smooth_samples(positions: &[DVec3], neighbours: &Adjacency, iterations: u
 /// (`medialcad_mesh::geometry::vertex_normals`), zero-area needles (which remeshing can leave
 /// along a flat face) get no weight: at a needle's middle vertex the angle is pi and its flipped
 /// normal would dominate.
-/// Sums per vertex run over the vertex's triangles in ascending order (deterministic).
-pub fn area_weighted_normals(mesh: &TriMesh) -> Vec<DVec3> {
+/// Sums per vertex run over the vertex's triangles (`triangles`: the rows of
+/// `Adjacency::from_cells` of the mesh's triangles) in ascending order (deterministic).
+pub fn area_weighted_normals(mesh: &TriMesh, triangles: &Adjacency) -> Vec<DVec3> {
     let n = mesh.positions.len();
     let face_normals: Vec<DVec3> = (0..mesh.triangles.len()).into_par_iter().map(|t| mesh.face_normal_scaled(t)).collect();
-    let triangles = Adjacency::from_cells(n, &mesh.triangles);
     (0..n)
         .into_par_iter()
         .map(|v| triangles.neighbours(v).iter().fold(DVec3::ZERO, |s, &t| s + face_normals[t as usize]).normalize_or_zero())

@@ -39,44 +39,98 @@ pub fn edges_with_isolated(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> Vec<[u32; 
     edges_and_face_counts(faces, extra).0
 }
 
+/// Bits of an edge slot's weight: the faces it stands for (0 for an isolated edge, 1 for a face's
+/// edge, 2 for a fan diagonal, see [`fan_edges_and_face_counts`]).
+const WEIGHT_BITS: u32 = 2;
+
 /// [`edges_with_isolated`] and, per edge, the number of faces that use it (0 for an `extra`
 /// edge no face has; 1 on rims, 3 or more on junction seams). Each edge slot becomes one `u64`
-/// (smaller end, larger end, face flag, packed to the bits the indices need), the slots are
+/// (smaller end, larger end, weight, packed to the bits the indices need), the slots are
 /// radix-sorted in parallel ([`crate::graph::par_radix_sort_by_key`]), and equal runs give the
-/// edge and its face count, counted and then written per bucket of the sort in parallel (equal
-/// slots share a bucket). Vertex indices must be below 2^31 (both ends and the flag fit in 64 bits).
+/// edge and its face count (the sum of the weights), counted and then written per bucket of the
+/// sort in parallel (equal slots share a bucket). Vertex indices must be below 2^31 (both ends
+/// and the weight fit in 64 bits).
 pub fn edges_and_face_counts(faces: &[[u32; 3]], extra: &[[u32; 2]]) -> (Vec<[u32; 2]>, Vec<u32>) {
     let top = faces.par_iter().map(|f| f[0].max(f[1]).max(f[2])).chain(extra.par_iter().map(|e| e[0].max(e[1]))).max().unwrap_or(0);
-    // Larger end and face flag below `shift`, smaller end above; a self-loop becomes 0, which no
-    // edge is (its larger end is above 0), so self-loops sort first and are skipped.
-    let shift = u64::BITS - u64::from(top).leading_zeros() + 1;
-    let slot = |[a, b]: [u32; 2], face: bool| if a == b { 0 } else { (u64::from(a.min(b)) << shift) | (u64::from(a.max(b)) << 1) | u64::from(face) };
-    let mut slots = vec![0u64; 3 * faces.len() + extra.len()];
-    let (face_slots, extra_slots) = slots.split_at_mut(3 * faces.len());
-    face_slots.par_chunks_mut(3).zip(faces).with_min_len(1024).for_each(|(out, f)| {
+    let slots = EdgeSlots::new(top);
+    let mut keys = vec![0u64; 3 * faces.len() + extra.len()];
+    let (face_keys, extra_keys) = keys.split_at_mut(3 * faces.len());
+    face_keys.par_chunks_mut(3).zip(faces).with_min_len(1024).for_each(|(out, f)| {
         for k in 0..3 {
-            out[k] = slot([f[k], f[(k + 1) % 3]], true);
+            out[k] = slots.key([f[k], f[(k + 1) % 3]], 1);
         }
     });
-    extra_slots.par_iter_mut().zip(extra).with_min_len(1024).for_each(|(out, &e)| *out = slot(e, false));
-    let (buckets, slots) = crate::graph::par_radix_sort_by_key(&slots, |&k| k);
-    let runs = |b: &[usize]| slots[b[0]..b[1]].chunk_by(|x, y| x >> 1 == y >> 1).filter(|run| run[0] != 0);
-    let mut offsets = vec![0];
-    for len in buckets.par_windows(2).map(|b| runs(b).count()).collect::<Vec<_>>() {
-        offsets.push(offsets[offsets.len() - 1] + len);
+    extra_keys.par_iter_mut().zip(extra).with_min_len(1024).for_each(|(out, &e)| *out = slots.key(e, 0));
+    slots.count(&keys)
+}
+
+/// [`edges_and_face_counts`] of fan-triangulated polygons: `faces[fans[p]..fans[p + 1]]` is
+/// polygon `p`'s fan `[v0, v(k+1), v(k+2)]` (`fans` ascending from 0, ending at `faces.len()`).
+/// Each fan diagonal `v0 v(k+2)` is an edge of exactly two of its fan's triangles, so it gets one
+/// slot of weight 2 instead of two slots: `2 m + 1` slots for a fan of `m` triangles (the
+/// boundary edges and the diagonals) instead of `3 m`, with the same edges and counts.
+pub fn fan_edges_and_face_counts(faces: &[[u32; 3]], fans: &[usize]) -> (Vec<[u32; 2]>, Vec<u32>) {
+    let top = faces.par_iter().map(|f| f[0].max(f[1]).max(f[2])).max().unwrap_or(0);
+    let slots = EdgeSlots::new(top);
+    // Fan p's slots start at 2 fans[p] + p; an empty fan's one slot stays 0 (skipped as a self-loop).
+    let offsets: Vec<usize> = fans.par_iter().enumerate().map(|(p, &f)| 2 * f + p).collect();
+    let mut keys = vec![0u64; offsets.last().copied().unwrap_or(0)];
+    let fan_rows: Vec<&[[u32; 3]]> = fans.windows(2).map(|w| &faces[w[0]..w[1]]).collect();
+    split_rows_mut(&mut keys, &offsets).into_par_iter().zip(fan_rows).with_min_len(1024).for_each(|(out, fan)| {
+        let Some(first) = fan.first() else { return };
+        out[0] = slots.key([first[0], first[1]], 1);
+        for (k, f) in fan.iter().enumerate() {
+            out[1 + 2 * k] = slots.key([f[1], f[2]], 1);
+            out[2 + 2 * k] = slots.key([f[2], f[0]], if k + 1 < fan.len() { 2 } else { 1 });
+        }
+    });
+    slots.count(&keys)
+}
+
+/// The packing of edge slots of [`edges_and_face_counts`] for vertex indices up to `top`.
+struct EdgeSlots {
+    /// Larger end and weight below `shift`, smaller end above.
+    shift: u32,
+}
+
+impl EdgeSlots {
+    fn new(top: u32) -> Self {
+        Self { shift: u32::BITS - top.leading_zeros() + WEIGHT_BITS }
     }
-    let total = offsets[offsets.len() - 1];
-    let (mut edges, mut counts) = (vec![[0u32; 2]; total], vec![0u32; total]);
-    split_rows_mut(&mut edges, &offsets).into_par_iter().zip(split_rows_mut(&mut counts, &offsets)).zip(buckets.par_windows(2)).for_each(
-        |((edges, counts), b)| {
-            for ((e, c), run) in edges.iter_mut().zip(counts.iter_mut()).zip(runs(b)) {
-                let k = run[0];
-                *e = [(k >> shift) as u32, ((k >> 1) & ((1 << (shift - 1)) - 1)) as u32];
-                *c = run.iter().map(|&k| (k & 1) as u32).sum();
-            }
-        },
-    );
-    (edges, counts)
+
+    /// The slot of edge `[a, b]` with `weight`; a self-loop becomes 0, which no edge is (its
+    /// larger end is above 0), so self-loops sort first and are skipped.
+    fn key(&self, [a, b]: [u32; 2], weight: u64) -> u64 {
+        if a == b {
+            0
+        } else {
+            (u64::from(a.min(b)) << self.shift) | (u64::from(a.max(b)) << WEIGHT_BITS) | weight
+        }
+    }
+
+    /// The sorted unique edges of the `slots` and their summed weights.
+    fn count(&self, slots: &[u64]) -> (Vec<[u32; 2]>, Vec<u32>) {
+        let shift = self.shift;
+        let (buckets, slots) = crate::graph::par_radix_sort_by_key(slots, |&k| k);
+        let runs = |b: &[usize]| slots[b[0]..b[1]].chunk_by(|x, y| x >> WEIGHT_BITS == y >> WEIGHT_BITS).filter(|run| run[0] != 0);
+        let mut offsets = vec![0];
+        for len in buckets.par_windows(2).map(|b| runs(b).count()).collect::<Vec<_>>() {
+            offsets.push(offsets[offsets.len() - 1] + len);
+        }
+        let total = offsets[offsets.len() - 1];
+        let (mut edges, mut counts) = (vec![[0u32; 2]; total], vec![0u32; total]);
+        let weight_mask = (1 << WEIGHT_BITS) - 1;
+        split_rows_mut(&mut edges, &offsets).into_par_iter().zip(split_rows_mut(&mut counts, &offsets)).zip(buckets.par_windows(2)).for_each(
+            |((edges, counts), b)| {
+                for ((e, c), run) in edges.iter_mut().zip(counts.iter_mut()).zip(runs(b)) {
+                    let k = run[0];
+                    *e = [(k >> shift) as u32, ((k >> WEIGHT_BITS) & ((1 << (shift - WEIGHT_BITS)) - 1)) as u32];
+                    *c = run.iter().map(|&k| (k & weight_mask) as u32).sum();
+                }
+            },
+        );
+        (edges, counts)
+    }
 }
 
 /// Old edges per piece of the parallel merge of [`add_isolated_edges`].
@@ -178,6 +232,21 @@ mod tests {
         assert_eq!(edges, edges_with_isolated(&[], &all));
         assert_eq!(count_of(&edges, &counts, [3, 7]), Some(0));
         assert_eq!(count_of(&edges, &counts, [0, 1]), Some(3));
+    }
+
+    #[test]
+    fn fan_edges_are_the_edges_of_the_fans() {
+        // Polygons of 5, 3, 0 (empty fan) and 6 vertices sharing vertices and edges, fanned
+        // from their first vertex.
+        let polygons: [&[u32]; 4] = [&[0, 1, 2, 3, 4], &[2, 1, 5], &[], &[4, 3, 6, 7, 8, 0]];
+        let mut faces = Vec::new();
+        let mut fans = vec![0];
+        for p in polygons {
+            faces.extend((1..p.len().saturating_sub(1)).map(|k| [p[0], p[k], p[k + 1]]));
+            fans.push(faces.len());
+        }
+        assert_eq!(fan_edges_and_face_counts(&faces, &fans), edges_and_face_counts(&faces, &[]));
+        assert_eq!(fan_edges_and_face_counts(&[], &[0]), (Vec::new(), Vec::new()));
     }
 
     #[test]
