@@ -14,7 +14,19 @@
 //! along the members go). Cages built with `s` from 1.5 to 2.5 are the same up to a few faces
 //! (plate 142 to 151 quads, Y 226 to 233); without pruning (`s = 1`) corner-branch balls leak
 //! into the nearest-neighbour radii of rim vertices (plate rim minimum 2.34 instead of 2.69).
+//!
+//! Being scale-free, the scale axis also drops the corner branches of thick members, whose loss
+//! rounds every convex edge by `r (1 / sin a - 1)` (0.41 r at a box edge; SimJEB 252, r up to
+//! 22 mm: 4.2 % of the diagonal). So a covered ball that reaches farther than
+//! [`PruneOptions::max_erosion`] (3 % of the diagonal, the issue's tolerance) beyond the
+//! uncovered balls is kept, with its branch (see [`dropped_vertices`]): thin members and noise
+//! bumps lose less and are pruned as before. Measured on the seven cage cases (swept-ball
+//! Hausdorff, cage to proposal / proposal to cage, % of the diagonal): at 3 % only 252 changes,
+//! 3.45 / 4.55 -> 3.14 / 4.43 (its pruned balls then lie within 0.5 % of the proposal but at
+//! four spots; the rest is lost by the cage); at 2 % too (2.79 / 4.53); at 1 % 69 and 440 get
+//! worse (440 1.97 -> 2.55 cage to proposal) and 252's kept corner sheets cost it 8.7 %.
 
+use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use medialcad_medial::types::edges_with_isolated;
 use medialcad_medial::MedialMesh;
@@ -28,15 +40,99 @@ pub struct PruneOptions {
     /// Margin against radius noise, as a fraction of the covering ball's radius: a ball counts as
     /// covered only when `|c_v - c_u| + s r_v < s r_u - tolerance r_u`.
     pub tolerance: f64,
+    /// Largest erosion of the shape by the pruning, as a fraction of the balls' bounding-box
+    /// diagonal: a covered ball reaching farther than this beyond every uncovered ball is kept,
+    /// with the covered balls whose grown balls cover its grown ball (its branch back to the
+    /// sheet it grows from). See [`dropped_vertices`]; the tube classification's
+    /// [`covered_vertices`] does not apply it. Default 0.03, issue 4's tolerance of the
+    /// swept balls: no ball goes whose loss alone would break it.
+    pub max_erosion: f64,
 }
 
 impl Default for PruneOptions {
     fn default() -> Self {
-        Self { scale: 1.8, tolerance: 0.03 }
+        Self { scale: 1.8, tolerance: 0.03, max_erosion: 0.03 }
     }
 }
 
-/// For every medial vertex, whether a grown neighbour ball covers its grown ball (see module docs).
+/// For every medial vertex, whether [`prune_medial`] drops it: a grown neighbour ball covers its
+/// grown ball ([`covered_vertices`], the scale axis), and neither does the ball itself reach more
+/// than [`PruneOptions::max_erosion`] beyond every uncovered ball (`min_u |c_v - c_u| + r_v -
+/// r_u`, an upper bound of how far the union of the uncovered balls falls short of the ball)
+/// nor does its grown ball cover the grown ball of one that does. The corner branch of a
+/// convex edge of wedge angle `2a` reaches `r (1 / sin a - 1)` beyond the sheet's last ball of
+/// radius `r` (0.41 r for a box edge): of thick parts it is kept whole, of thin ones and the
+/// small bumps of noise it goes.
+pub fn dropped_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
+    let mut covered = covered_vertices(medial, options);
+    let limit = options.max_erosion * ball_diagonal(medial);
+    let eroded = reach_beyond(medial, &covered);
+    let significant: Vec<usize> = (0..medial.len()).filter(|&v| covered[v] && eroded[v] > limit).collect();
+    if significant.is_empty() {
+        return covered;
+    }
+    let coords: Vec<[f64; 3]> = significant.iter().map(|&v| medial.centres[v].to_array()).collect();
+    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
+    let s = options.scale;
+    let keep: Vec<bool> = (0..medial.len())
+        .into_par_iter()
+        .map(|v| {
+            let (c, r) = (medial.centres[v], medial.radii[v]);
+            covered[v]
+                && (eroded[v] > limit
+                    || tree.within_unsorted::<SquaredEuclidean>(&c.to_array(), (s * r).powi(2)).iter().any(|nn| {
+                        let w = significant[nn.item as usize];
+                        c.distance(medial.centres[w]) + s * medial.radii[w] < (s - options.tolerance) * r
+                    }))
+        })
+        .collect();
+    for (c, k) in covered.iter_mut().zip(keep) {
+        *c &= !k;
+    }
+    covered
+}
+
+/// Diagonal of the bounding box of the balls (centres plus and minus radii), the shape's.
+fn ball_diagonal(medial: &MedialMesh) -> f64 {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for (&c, &r) in medial.centres.iter().zip(&medial.radii) {
+        lo = lo.min(c - DVec3::splat(r));
+        hi = hi.max(c + DVec3::splat(r));
+    }
+    if medial.is_empty() { 0.0 } else { lo.distance(hi) }
+}
+
+/// For every flagged (covered) ball, how far it reaches beyond the unflagged ones: `min_u
+/// |c_v - c_u| + r_v - r_u` (0 for unflagged balls and when none is unflagged).
+fn reach_beyond(medial: &MedialMesh, flagged: &[bool]) -> Vec<f64> {
+    let others: Vec<usize> = (0..medial.len()).filter(|&u| !flagged[u]).collect();
+    if others.is_empty() {
+        return vec![0.0; medial.len()];
+    }
+    let coords: Vec<[f64; 3]> = others.iter().map(|&u| medial.centres[u].to_array()).collect();
+    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
+    let r_max = others.iter().map(|&u| medial.radii[u]).fold(0.0, f64::max);
+    (0..medial.len())
+        .into_par_iter()
+        .map(|v| {
+            if !flagged[v] {
+                return 0.0;
+            }
+            let (c, r) = (medial.centres[v], medial.radii[v]);
+            let reach = |u: usize| c.distance(medial.centres[u]) + r - medial.radii[u];
+            let nearest = others[tree.nearest_one::<SquaredEuclidean>(&c.to_array()).item as usize];
+            // A ball beating the nearest one lies within its value plus the largest radius.
+            let bound = reach(nearest) - r + r_max;
+            tree.within_unsorted::<SquaredEuclidean>(&c.to_array(), bound * bound)
+                .iter()
+                .map(|nn| reach(others[nn.item as usize]))
+                .fold(reach(nearest), f64::min)
+        })
+        .collect()
+}
+
+/// For every medial vertex, whether a grown neighbour ball covers its grown ball (the scale axis
+/// alone, see module docs; [`PruneOptions::max_erosion`] is not applied).
 pub fn covered_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
     if medial.is_empty() {
         return Vec::new();
@@ -62,11 +158,11 @@ pub fn covered_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool
         .collect()
 }
 
-/// The medial mesh without covered vertices and the faces and edges touching them; survivors
-/// keep their order (vertex `i` of the result is the `i`-th kept vertex).
+/// The medial mesh without the dropped vertices ([`dropped_vertices`]) and the faces and edges
+/// touching them; survivors keep their order (vertex `i` of the result is the `i`-th kept vertex).
 pub fn prune_medial(medial: &MedialMesh, options: &PruneOptions) -> MedialMesh {
-    let covered = covered_vertices(medial, options);
-    let keep: Vec<bool> = covered.iter().map(|c| !c).collect();
+    let dropped = dropped_vertices(medial, options);
+    let keep: Vec<bool> = dropped.iter().map(|c| !c).collect();
     sub_mesh(medial, &keep)
 }
 

@@ -1,0 +1,63 @@
+//! The pruning keeps the corner branches of a thick part's convex edges (their loss would
+//! exceed the erosion limit) and drops those of a thin one.
+
+use glam::DVec3;
+use medialcad_cage::prune::{prune_medial, PruneOptions};
+use medialcad_medial::{medial_axis, MedialMesh, MedialOptions};
+use medialcad_mesh::primitives::box_mesh;
+use medialcad_mesh::progress::NoProgress;
+use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+
+/// The medial surface of the box `[0, size]`, remeshed at edge length `edge`.
+fn box_medial(size: DVec3, edge: f64) -> MedialMesh {
+    let surface = isotropic_remesh(&box_mesh(DVec3::ZERO, size), &RemeshOptions { target_edge_length: Some(edge), ..Default::default() })
+        .expect("remesh")
+        .mesh;
+    medial_axis(&surface, &MedialOptions::default(), &NoProgress).expect("medial axis").medial
+}
+
+/// The largest distance from points along the box's 12 edges (away from the corners) to the
+/// union of the balls.
+fn edge_gap(medial: &MedialMesh, size: DVec3) -> f64 {
+    let corners = |i: usize| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64) * size;
+    let mut worst: f64 = 0.0;
+    for a in 0..8 {
+        for axis in 0..3 {
+            if a & (1 << axis) != 0 {
+                continue;
+            }
+            let (p, q) = (corners(a), corners(a | (1 << axis)));
+            for k in 1..20 {
+                let x = p.lerp(q, k as f64 / 20.0);
+                let gap = medial.centres.iter().zip(&medial.radii).map(|(c, r)| x.distance(*c) - r).fold(f64::INFINITY, f64::min);
+                worst = worst.max(gap);
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn thick_box_keeps_its_edges_thin_plate_does_not() {
+    // 160 x 160 x 60: the mid-sheet's radius is r = 30 and each 90-degree edge's corner branch
+    // reaches r (sqrt 2 - 1) = 12.4 beyond it, above 3 % of the diagonal (7.0). The scale axis
+    // alone drops a 45-degree branch beyond about a tenth of its length and leaves the edges
+    // about 0.4 r from the balls; with the erosion limit no dropped ball reaches farther than
+    // the limit beyond the kept ones, so the edges lie within it of them (plus the unpruned
+    // balls' own gap).
+    let size = DVec3::new(160.0, 160.0, 60.0);
+    let medial = box_medial(size, 4.0);
+    let (r, limit) = (30.0, 0.03 * size.length());
+    let scale_only = PruneOptions { max_erosion: f64::INFINITY, ..Default::default() };
+    let gap_scale_only = edge_gap(&prune_medial(&medial, &scale_only), size);
+    let gap_unpruned = edge_gap(&medial, size);
+    let gap = edge_gap(&prune_medial(&medial, &PruneOptions::default()), size);
+    eprintln!("thick box: edges {gap:.2} from the kept balls (scale axis alone {gap_scale_only:.2}, unpruned {gap_unpruned:.2}), limit {limit:.2}");
+    assert!(gap_scale_only > 0.3 * r, "scale axis alone: edges {gap_scale_only} from the balls");
+    assert!(gap <= limit + gap_unpruned, "edges {gap} from the kept balls");
+    // 80 x 80 x 6: the corner branches lose 0.41 * 3 = 1.2, below 3 % of the diagonal (3.4):
+    // the pruning is the scale axis's.
+    let size = DVec3::new(80.0, 80.0, 6.0);
+    let medial = box_medial(size, 1.5);
+    assert_eq!(prune_medial(&medial, &PruneOptions::default()), prune_medial(&medial, &scale_only));
+}
