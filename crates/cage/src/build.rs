@@ -32,6 +32,17 @@
 //! to balls). The figures per case are in `reports/cage_acceptance.csv` (written by
 //! `cargo run --release -p medialcad-cage --example cage_report`); the analytic plate, Y, frame
 //! and T tests pass with the chosen cages.
+//!
+//! Two segmentations compete the same way ([`CageOptions::wide_segmentation`]): the default one
+//! and a wide one whose sheets bend up to 60 degrees about their mean normal and which keeps
+//! sheets down to 1.5 `(2 r)^2` within 1.5 radii of a kept sheet (hysteresis,
+//! [`segment_sheets_linked`]); when the two differ, the cages of both enter the choice. On SimJEB
+//! 69 the counterbored bosses cut the plate between the bolts and the narrow strips between the
+//! counterbores and the opening into steep fragments (64-73 degrees) below the noise limit, and
+//! the wide segmentation's cage wins: swept-ball Hausdorff 2.41 / 3.83 -> 2.05 / 2.89 % of the
+//! diagonal, 109 faces for 110. The other SimJEB designs, the cantilever, the analytic cases and
+//! the GE bracket keep their cages. The cost is a second build and up to two more Hausdorff
+//! measurements: the cage of SimJEB 30 takes about 15 s instead of 2.
 
 use glam::DVec3;
 use medialcad_medial::MedialMesh;
@@ -50,7 +61,7 @@ use crate::intersect::{drop_crossing_faces, drop_faces_outside};
 use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
-use crate::sheets::{segment_sheets, Segmentation};
+use crate::sheets::{segment_sheets, segment_sheets_linked, Link, Segmentation};
 use crate::tubes::{least_variance_direction, skeleton, strips};
 use crate::types::RimHint;
 use crate::{Cage, CageError};
@@ -84,6 +95,9 @@ pub struct CageOptions {
     pub max_fold_deg: f64,
     /// Widest bend (degrees) of one sheet about its mean normal (see [`segment_sheets`]).
     pub max_cone_deg: f64,
+    /// A second segmentation whose cages compete with those of the first (see the module docs);
+    /// `None`: the first only.
+    pub wide_segmentation: Option<WideSegmentation>,
     /// A rim vertex within this many radii of another sheet lies on their junction.
     pub junction_reach: f64,
     /// Holes of a sheet enclosing less than this times `pi r^2` are Voronoi noise and filled.
@@ -129,6 +143,7 @@ impl Default for CageOptions {
             min_sheet_area: 2.0,
             max_fold_deg: 45.0,
             max_cone_deg: 40.0,
+            wide_segmentation: Some(WideSegmentation { link: Link { area_factor: 1.5, reach: 1.5 }, max_cone_deg: 60.0 }),
             junction_reach: 0.75,
             min_hole_area: 1.0,
             curve_smoothing_iterations: 10,
@@ -147,6 +162,19 @@ impl Default for CageOptions {
     }
 }
 
+/// The second segmentation of [`CageOptions::wide_segmentation`]: sheets bending further about
+/// their mean normal and a lower noise limit next to kept sheets, so that a plate cut by steep
+/// features (the walls of counterbores and bolt holes, whose fragments bend 60-70 degrees from
+/// the plate) keeps its fragments instead of dropping them as noise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WideSegmentation {
+    /// Sheets below [`CageOptions::min_sheet_area`] that stay next to the others (see
+    /// [`segment_sheets_linked`]).
+    pub link: Link,
+    /// As [`CageOptions::max_cone_deg`].
+    pub max_cone_deg: f64,
+}
+
 /// Builds the cage of `medial`, the medial surface of `surface` (which sets the automatic size
 /// and chooses between the two paths, see the module docs): all-quad sheets whose rims follow
 /// the medial rims and whose junction curves are shared edges, one radius group per sheet
@@ -161,25 +189,42 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
     }
     progress.begin("prune and segment", None);
     let pruned = prune_medial(medial, &options.prune);
-    let segmentation = segment_sheets(&pruned, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
-    let curves = extract_curves(&pruned, &segmentation, options.junction_reach);
+    let fold = options.max_fold_deg.to_radians();
+    let mut segmentations = vec![segment_sheets(&pruned, options.min_sheet_area, fold, options.max_cone_deg.to_radians())];
+    if let Some(w) = options.wide_segmentation {
+        let wide = segment_sheets_linked(&pruned, options.min_sheet_area, w.link, fold, w.max_cone_deg.to_radians());
+        // The same sheets give the same cages.
+        if wide != segmentations[0] {
+            segmentations.push(wide);
+        }
+    }
     progress.end();
     let budget = match options.size {
         CageSize::Auto => Some(auto_budget(options, surface)),
         CageSize::EdgeLength(_) => None,
         CageSize::Faces(n) => Some(n),
     };
-    // Lone-ball tube branches (see [`add_tubes`]) are left out when no cage with them fits the
-    // budget (SimJEB 252, whose coarse medial axis has three lone balls: 54 faces for 40).
-    let fits = |cages: &[Cage]| budget.is_none_or(|n| cages.iter().any(|c| c.mesh.faces.len() <= n));
-    let mut cages = path_cages(&pruned, &segmentation, &curves, surface, options, budget, true, progress)?;
-    if !fits(&cages) {
-        cages = path_cages(&pruned, &segmentation, &curves, surface, options, budget, false, progress)?;
+    let mut cages = Vec::new();
+    for segmentation in &segmentations {
+        cages.extend(segmentation_cages(&pruned, segmentation, surface, options, budget, progress)?);
     }
     if cages.is_empty() {
         return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));
     }
     choose(cages, surface, budget, progress)
+}
+
+/// The cages of the two paths on one segmentation (see [`path_cages`]); lone-ball tube branches
+/// (see [`add_tubes`]) are left out when no cage with them fits the budget (SimJEB 252, whose
+/// coarse medial axis has three lone balls: 54 faces for 40).
+fn segmentation_cages(pruned: &MedialMesh, segmentation: &Segmentation, surface: &TriMesh, options: &CageOptions, budget: Option<usize>, progress: &dyn Progress) -> Result<Vec<Cage>, CageError> {
+    let curves = extract_curves(pruned, segmentation, options.junction_reach);
+    let fits = |cages: &[Cage]| budget.is_none_or(|n| cages.iter().any(|c| c.mesh.faces.len() <= n));
+    let cages = path_cages(pruned, segmentation, &curves, surface, options, budget, true, progress)?;
+    if fits(&cages) {
+        return Ok(cages);
+    }
+    path_cages(pruned, segmentation, &curves, surface, options, budget, false, progress)
 }
 
 /// The cages of the two paths (the sheet path's first, see the module docs), each rebuilt

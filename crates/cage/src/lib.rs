@@ -42,7 +42,7 @@ pub mod user;
 pub mod validate;
 pub mod write;
 
-pub use build::{build_cage, CageOptions, CageSize};
+pub use build::{build_cage, CageOptions, CageSize, WideSegmentation};
 pub use error::CageError;
 pub use hausdorff::{cage_hausdorff, HausdorffOptions, SweptHausdorff};
 pub use radii::{map_radii, RadiusOptions};

@@ -3,11 +3,14 @@
 //! curves where three or more of them meet and along sharp creases (the decomposition of paper
 //! section 3.3). Sheets smaller than a
 //! few balls are noise flaps and are dropped, repeatedly, since dropping one can make a junction
-//! edge manifold again and join two sheets.
+//! edge manifold again and join two sheets. With hysteresis ([`segment_sheets_linked`]) a
+//! fragment between a lower limit and the noise limit stays when it lies next to a sheet that
+//! stays.
 
 use std::collections::HashMap;
 
 use glam::DVec3;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use medialcad_medial::MedialMesh;
 
 
@@ -34,6 +37,25 @@ pub struct Segmentation {
 /// bends beyond `max_cone` (radians; see the module docs) and drops sheets whose area is below
 /// `min_area_factor * (2 r)^2` (r: the sheet's mean radius), until no sheet is dropped.
 pub fn segment_sheets(medial: &MedialMesh, min_area_factor: f64, max_fold: f64, max_cone: f64) -> Segmentation {
+    segment_sheets_linked(medial, min_area_factor, Link { area_factor: min_area_factor, reach: 0.0 }, max_fold, max_cone)
+}
+
+/// The hysteresis of [`segment_sheets_linked`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// Sheets not below this times `(2 r)^2` may be linked.
+    pub area_factor: f64,
+    /// A linked sheet has a ball centre within this many of its mean radii of a kept sheet's.
+    pub reach: f64,
+}
+
+/// [`segment_sheets`] with hysteresis on the noise limit (as the edge linking of Canny 1986): a
+/// sheet below `min_area_factor * (2 r)^2` but not below `link.area_factor * (2 r)^2` stays
+/// when one of its ball centres lies within `link.reach * r` of a sheet that stays (repeatedly,
+/// so through other linked sheets). A plate cut into fragments by steep features (counterbore
+/// steps, bolt walls) keeps the fragments next to its large sheets; an isolated patch of that
+/// size (a node of a truss of bars) is dropped as before.
+pub fn segment_sheets_linked(medial: &MedialMesh, min_area_factor: f64, link: Link, max_fold: f64, max_cone: f64) -> Segmentation {
     let c = &medial.centres;
     let area_of = |f: &[u32; 3]| 0.5 * (c[f[1] as usize] - c[f[0] as usize]).cross(c[f[2] as usize] - c[f[0] as usize]).length();
     let mut active: Vec<bool> = medial.faces.iter().map(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2] && area_of(f) > 0.0).collect();
@@ -41,22 +63,30 @@ pub fn segment_sheets(medial: &MedialMesh, min_area_factor: f64, max_fold: f64, 
         let (groups, flaps) = components(medial, &active, max_fold, max_cone);
         let mut dropped = !flaps.is_empty();
         flaps.iter().for_each(|&f| active[f as usize] = false);
+        let sizes: Vec<(f64, f64)> = groups
+            .iter()
+            .map(|faces| {
+                let area: f64 = faces.iter().map(|&f| area_of(&medial.faces[f as usize])).sum();
+                let mean_radius = faces
+                    .iter()
+                    .map(|&f| {
+                        let t = &medial.faces[f as usize];
+                        area_of(t) * t.iter().map(|&v| medial.radii[v as usize]).sum::<f64>() / 3.0
+                    })
+                    .sum::<f64>()
+                    / area;
+                (area, mean_radius)
+            })
+            .collect();
+        let above = |factor: f64| sizes.iter().map(|&(area, r)| area >= factor * (2.0 * r).powi(2)).collect::<Vec<bool>>();
+        let keep = linked(medial, &groups, &sizes, above(min_area_factor), &above(link.area_factor), link.reach);
         let mut sheets = Vec::new();
-        for faces in groups {
-            let area: f64 = faces.iter().map(|&f| area_of(&medial.faces[f as usize])).sum();
-            let mean_radius = faces
-                .iter()
-                .map(|&f| {
-                    let t = &medial.faces[f as usize];
-                    area_of(t) * t.iter().map(|&v| medial.radii[v as usize]).sum::<f64>() / 3.0
-                })
-                .sum::<f64>()
-                / area;
-            if area < min_area_factor * (2.0 * mean_radius).powi(2) {
+        for ((faces, (area, mean_radius)), kept) in groups.into_iter().zip(sizes).zip(keep) {
+            if kept {
+                sheets.push((faces, area, mean_radius));
+            } else {
                 faces.iter().for_each(|&f| active[f as usize] = false);
                 dropped = true;
-            } else {
-                sheets.push((faces, area, mean_radius));
             }
         }
         if dropped {
@@ -74,6 +104,31 @@ pub fn segment_sheets(medial: &MedialMesh, min_area_factor: f64, max_fold: f64, 
             })
             .collect();
         return Segmentation { sheets, face_sheet };
+    }
+}
+
+/// `keep` (the face groups above the noise limit) grown by the groups flagged in `linkable`
+/// with a ball centre within `reach` of their mean radius (`sizes`: area, mean radius) of a
+/// kept group's, round by round until none is added (the hysteresis of
+/// [`segment_sheets_linked`]).
+fn linked(medial: &MedialMesh, groups: &[Vec<u32>], sizes: &[(f64, f64)], mut keep: Vec<bool>, linkable: &[bool], reach: f64) -> Vec<bool> {
+    let vertices = |g: usize| groups[g].iter().flat_map(|&f| medial.faces[f as usize]).map(|v| medial.centres[v as usize].to_array());
+    loop {
+        let candidates: Vec<usize> = (0..groups.len()).filter(|&g| linkable[g] && !keep[g]).collect();
+        let kept: Vec<[f64; 3]> = (0..groups.len()).filter(|&g| keep[g]).flat_map(vertices).collect();
+        if candidates.is_empty() || kept.is_empty() {
+            return keep;
+        }
+        let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&kept);
+        let near = |g: usize| {
+            let limit = (reach * sizes[g].1).powi(2);
+            vertices(g).any(|p| tree.nearest_one::<SquaredEuclidean>(&p).distance <= limit)
+        };
+        let added: Vec<usize> = candidates.into_iter().filter(|&g| near(g)).collect();
+        if added.is_empty() {
+            return keep;
+        }
+        added.into_iter().for_each(|g| keep[g] = true);
     }
 }
 
