@@ -46,34 +46,34 @@ impl Adjacency {
 
     /// Row `v`: the other vertices of the cells that contain `v`, ascending and unique (for
     /// tetrahedra: the Delaunay graph), from `self`, the rows of cells incident to each vertex
-    /// ([`Adjacency::from_cells`] of `cells`). Rows are gathered in parallel chunks, each with
-    /// a marker array instead of a sort of the repeated corners; only the unique ones are sorted.
+    /// ([`Adjacency::from_cells`] of `cells`). Rows are gathered in parallel chunks with a
+    /// marker array (one per thread) instead of a sort of the repeated corners; only the unique
+    /// ones are sorted.
     pub fn cell_neighbours<const K: usize>(&self, cells: &[[u32; K]]) -> Self {
         let n = self.len();
-        let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK))
-            .into_par_iter()
-            .map(|c| {
-                let rows = c * ROW_CHUNK..(c * ROW_CHUNK + ROW_CHUNK).min(n);
-                let mut seen = vec![u32::MAX; n];
-                let mut lens = Vec::with_capacity(rows.len());
-                let mut items = Vec::new();
-                for v in rows {
-                    let start = items.len();
-                    seen[v] = v as u32;
-                    for &cell in self.neighbours(v) {
-                        for &w in &cells[cell as usize] {
-                            if (w as usize) < n && seen[w as usize] != v as u32 {
-                                seen[w as usize] = v as u32;
-                                items.push(w);
-                            }
+        let chunk_rows = |seen: &mut Vec<u32>, c: usize| {
+            let rows = c * ROW_CHUNK..(c * ROW_CHUNK + ROW_CHUNK).min(n);
+            let mut lens = Vec::with_capacity(rows.len());
+            let mut items = Vec::new();
+            for v in rows {
+                let start = items.len();
+                seen[v] = v as u32;
+                for &cell in self.neighbours(v) {
+                    for &w in &cells[cell as usize] {
+                        if (w as usize) < n && seen[w as usize] != v as u32 {
+                            seen[w as usize] = v as u32;
+                            items.push(w);
                         }
                     }
-                    items[start..].sort_unstable();
-                    lens.push(items.len() - start);
                 }
-                (lens, items)
-            })
-            .collect();
+                items[start..].sort_unstable();
+                lens.push(items.len() - start);
+            }
+            (lens, items)
+        };
+        // One marker array per thread, shared by its chunks: a row marks with its own index,
+        // which no other row uses.
+        let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK)).into_par_iter().map_init(|| vec![u32::MAX; n], chunk_rows).collect();
         let mut offsets = Vec::with_capacity(n + 1);
         offsets.push(0);
         let mut items = Vec::with_capacity(chunks.iter().map(|c| c.1.len()).sum());
@@ -209,16 +209,19 @@ where
             for v in 0..n {
                 offsets[v + 1] += offsets[v];
             }
-            let mut fill = offsets.clone();
+            // Bucket v's start is its fill position; filled, it is bucket v + 1's start, so
+            // the offsets are then one place behind (no second array of n fill positions).
             let mut keys = vec![T::default(); offsets[n]];
             for i in range {
                 for (b, key) in items(i) {
                     if (b as usize) < n {
-                        keys[fill[b as usize]] = key;
-                        fill[b as usize] += 1;
+                        keys[offsets[b as usize]] = key;
+                        offsets[b as usize] += 1;
                     }
                 }
             }
+            offsets.copy_within(0..n, 1);
+            offsets[0] = 0;
             (offsets, keys)
         })
         .collect();
