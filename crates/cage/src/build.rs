@@ -52,7 +52,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::{extract_curves, Curves};
 use crate::hausdorff::{cage_hausdorff, HausdorffOptions};
-use crate::slab::{inset_rims, mid_surface, split_rims_at_faces, untangle, SlabOptions};
+use crate::slab::{mid_surface, split_rims_at_faces, untangle, SlabOptions};
 use crate::prune::{covered_vertices, prune_medial, PruneOptions};
 use crate::qmat::QmatOptions;
 use crate::qmat_cage::qmat_quads;
@@ -336,7 +336,6 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
     cage.filled_holes = filled_holes;
     cage.rim_moves = rim_moves;
-    inset_rims(&mut cage, normal);
     Ok(Some(cage))
 }
 

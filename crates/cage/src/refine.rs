@@ -10,8 +10,7 @@ use crate::Cage;
 
 /// One refinement step. New vertices inherit the mean radius of their parents (paper section
 /// 3.4.2, "subdivide after mapping"); face points take their face's group, edge points the group
-/// of the first face on the edge, and child faces their parent's group; outline offsets are
-/// interpolated like the positions.
+/// of the first face on the edge, and child faces their parent's group.
 pub(crate) fn refine(cage: &Cage) -> Cage {
     let mesh = &cage.mesh;
     let n = mesh.positions.len();
@@ -52,17 +51,6 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         }
     }
     debug_assert_eq!(positions.len(), n + mesh.faces.len() + edges.len());
-    // Outline offsets are interpolated as the positions, so that the refined net on the
-    // outline is the refinement of the net on the outline.
-    let outline_offset = if cage.outline_offset.is_empty() {
-        Vec::new()
-    } else {
-        let offset = |v: &u32| cage.outline_offset.get(*v as usize).copied().unwrap_or(DVec3::ZERO);
-        let mut out = cage.outline_offset.clone();
-        out.extend(mesh.faces.iter().map(|face| face.iter().map(offset).sum::<DVec3>() / face.len() as f64));
-        out.extend(edges.keys().map(|[a, b]| 0.5 * (offset(a) + offset(b))));
-        out
-    };
     let face_group = if mesh.face_group.is_empty() { Vec::new() } else { groups };
     Cage {
         mesh: medialcad_mesh::PolyMesh { positions, faces, group_names: mesh.group_names.clone(), face_group },
@@ -71,6 +59,5 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         rim_hints: cage.rim_hints.clone(),
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
-        outline_offset,
     }
 }

@@ -8,8 +8,6 @@
 //! the material length on the line (the equivalent thickness: same volume, and the same
 //! in-plane stiffness, which does not depend on how the material is spread across the slab), so
 //! dilation along the sheet normal makes the equivalent slab, symmetric about the mid-plane.
-//! The cage's rims are then moved to the centres of the members' end balls, where a medial
-//! sheet ends, and the solid dilates the net on the outline ([`inset_rims`]).
 
 use std::collections::BTreeMap;
 
@@ -21,9 +19,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::{Curves, Piece, PieceKind};
 use crate::sheets::Segmentation;
-use crate::topology::{polygon_edge_faces, polygon_neighbours};
 use crate::types::RimMove;
-use crate::Cage;
 
 /// Tolerances of [`mid_surface`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -39,11 +35,7 @@ pub struct SlabOptions {
     /// Pieces of the mid-surface below this fraction of its area are dropped.
     pub min_island: f64,
     /// Rays with less material than this fraction of the median are left out (flaps of a few
-    /// voxels' skin, which would make a paper-thin solid). On the top3d cantilever that is a
-    /// flap hanging from the bottom chord (x 36-50, z 1-4.3; its tip 4 mm short of the next
-    /// member, so it carries no load): 1.75 mm^3 (0.14 % of the part) over 6 mm^2, 0.29 mm of
-    /// material on average (under a third of the 1 mm voxel and of the FE elements);
-    /// its tip stays 4.2 % of the diagonal from the balls (issue 4's 3 % is not met there).
+    /// voxels' skin, which would make a paper-thin solid).
     pub min_radius: f64,
     /// Grid nodes closer than this fraction of the slab's thickness to a bounding-box face take
     /// the most material of the rays between them and that depth: a member ending at the face meets it with its whole section
@@ -371,31 +363,6 @@ pub(crate) fn split_rims_at_faces(curves: &mut Curves, segmentation: &Segmentati
 /// Untangling passes of [`untangle`].
 const UNTANGLE_PASSES: usize = 20;
 
-/// Twice the signed area of `face` in the plane normal to `normal`.
-fn planar_area(p: &[DVec3], face: &[u32], normal: DVec3) -> f64 {
-    (0..face.len()).map(|k| p[face[k] as usize].cross(p[face[(k + 1) % face.len()] as usize])).sum::<DVec3>().dot(normal)
-}
-
-/// The corners of `face` that turn against `sign` (the orientation of most faces) about
-/// `normal`: reflex corners, or all of them when the face is turned over.
-fn reflex_corners<'a>(p: &'a [DVec3], face: &'a [u32], normal: DVec3, sign: f64) -> impl Iterator<Item = usize> + 'a {
-    let m = face.len();
-    (0..m).filter(move |&k| {
-        let [u, v, w] = [face[(k + m - 1) % m], face[k], face[(k + 1) % m]].map(|i| p[i as usize]);
-        (v - u).cross(w - v).dot(normal) * sign < 0.0
-    })
-}
-
-/// Whether `face` is convex and turns like most faces (`sign`) about `normal`.
-fn is_convex(p: &[DVec3], face: &[u32], normal: DVec3, sign: f64) -> bool {
-    planar_area(p, face, normal) * sign > 0.0 && reflex_corners(p, face, normal, sign).next().is_none()
-}
-
-/// The orientation of most of `mesh`'s faces about `normal` (the sign of their total area).
-fn orientation(mesh: &PolyMesh, normal: DVec3) -> f64 {
-    mesh.faces.iter().map(|f| planar_area(&mesh.positions, f, normal)).sum::<f64>().signum()
-}
-
 /// Moves the vertices of quads that are turned over or not convex in the sheet's plane (normal
 /// `normal`; against the orientation of most faces), until none is left or [`UNTANGLE_PASSES`]
 /// (Laplacian untangling, all moves of a pass from the old positions): every interior vertex of
@@ -408,11 +375,6 @@ fn orientation(mesh: &PolyMesh, normal: DVec3) -> f64 {
 /// a net folds over, and TetGen rejects the folds' slivers. Returns the boundary vertices moved
 /// (they leave the proposal's outline), ascending, as [`RimMove`]s.
 pub(crate) fn untangle(mesh: &mut PolyMesh, normal: DVec3) -> Vec<RimMove> {
-    untangle_holding(mesh, normal, &vec![false; mesh.positions.len()])
-}
-
-/// [`untangle`] with the `held` vertices kept in place.
-fn untangle_holding(mesh: &mut PolyMesh, normal: DVec3, held: &[bool]) -> Vec<RimMove> {
     let mut edges: BTreeMap<[u32; 2], usize> = BTreeMap::new();
     let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); mesh.positions.len()];
     for face in &mesh.faces {
@@ -436,13 +398,20 @@ fn untangle_holding(mesh: &mut PolyMesh, normal: DVec3, held: &[bool]) -> Vec<Ri
     let mut on_rim_moved: Vec<u32> = Vec::new();
     for _ in 0..UNTANGLE_PASSES {
         let p = &mesh.positions;
-        let sign = orientation(mesh, normal);
+        let area = |face: &Vec<u32>| (0..face.len()).map(|k| p[face[k] as usize].cross(p[face[(k + 1) % face.len()] as usize])).sum::<DVec3>().dot(normal);
+        let areas: Vec<f64> = mesh.faces.iter().map(area).collect();
+        let sign = areas.iter().sum::<f64>().signum();
         let mut moved: Vec<u32> = Vec::new();
-        for face in &mesh.faces {
-            if planar_area(p, face, normal) * sign <= 0.0 {
+        for (face, a) in mesh.faces.iter().zip(&areas) {
+            let m = face.len();
+            if a * sign <= 0.0 {
                 moved.extend(face.iter().copied().filter(|&v| rim[v as usize].is_empty()));
             }
-            moved.extend(reflex_corners(p, face, normal, sign).map(|k| face[k]));
+            let turn = |k: usize| {
+                let [u, v, w] = [face[(k + m - 1) % m], face[k], face[(k + 1) % m]].map(|i| p[i as usize]);
+                (v - u).cross(w - v).dot(normal)
+            };
+            moved.extend((0..m).filter(|&k| turn(k) * sign < 0.0).map(|k| face[k]));
         }
         if moved.is_empty() {
             break;
@@ -453,7 +422,6 @@ fn untangle_holding(mesh: &mut PolyMesh, normal: DVec3, held: &[bool]) -> Vec<Ri
         let targets: Vec<(u32, DVec3)> = moved
             .iter()
             .filter_map(|&v| match rim[v as usize].len() {
-                _ if held[v as usize] => None,
                 0 => Some((v, mean(&neighbours[v as usize]))),
                 2 => Some((v, 0.5 * (p[v as usize] + mean(&rim[v as usize])))),
                 _ => None,
@@ -469,166 +437,6 @@ fn untangle_holding(mesh: &mut PolyMesh, normal: DVec3, held: &[bool]) -> Vec<Ri
     on_rim_moved.sort_unstable();
     on_rim_moved.dedup();
     on_rim_moved.into_iter().map(|v| RimMove { from: start[v as usize].to_array(), to: mesh.positions[v as usize].to_array() }).collect()
-}
-
-/// [`inset_rims`] moves a rim vertex at most this fraction of its local half-width (a member
-/// narrower than its thickness), so that a strip of a quarter of the member's width is left
-/// between its sides (on the top3d cantilever, whose chords are narrower than the slab is
-/// thick, the balls-to-proposal distance is 3.04 % of the diagonal at 0.5, 2.95 % at 0.6 and
-/// 2.83 % at 0.75, the worst at the clamped wall's corners).
-const NARROW_INSET: f64 = 0.75;
-/// The largest factor on a rim vertex's move along its corner bisector (1 / cos(half the
-/// turn), as the solid's default `max_offset_factor` caps its offsets at sharp corners).
-const MAX_CORNER: f64 = 4.0;
-/// Passes of the 1-2-1 filter along the boundary over the rim moves of [`inset_rims`] (about
-/// two vertices either side), so that a corner's move along its bisector blends into the
-/// normal moves of the sides next to it (held nodes a fraction of a radius from a box corner).
-const RIM_SMOOTHING: usize = 10;
-/// Rounds of [`inset_rims`]: a quad that its moves and untangling leave not convex holds its
-/// vertices for the next round (a rim vertex taken past its end ball's centre too).
-const INSET_ROUNDS: usize = 6;
-/// Gauss-Seidel sweeps of the harmonic extension of the rim moves into the sheet.
-const EXTENSION_SWEEPS: usize = 200;
-
-/// Per rim vertex of `mesh` (one with two boundary edges), the sum of its boundary edges' unit
-/// outward normals in the plane normal to `normal` (zero elsewhere).
-fn rim_outward(mesh: &PolyMesh, normal: DVec3) -> Vec<DVec3> {
-    let p = &mesh.positions;
-    let mut outward = vec![DVec3::ZERO; p.len()];
-    let mut uses = vec![0usize; p.len()];
-    for (&[a, b], faces) in polygon_edge_faces(&mesh.faces).iter().filter(|(_, f)| f.len() == 1) {
-        let face = &mesh.faces[faces[0] as usize];
-        let k = face.iter().position(|&v| v == a).unwrap_or(0);
-        // The edge in its face's winding, and the face's side of the plane.
-        let (from, to) = if face[(k + 1) % face.len()] == b { (a, b) } else { (b, a) };
-        let side = normal * planar_area(p, face, normal).signum();
-        let o = (p[to as usize] - p[from as usize]).cross(side).normalize_or_zero();
-        for v in [a, b] {
-            outward[v as usize] += o;
-            uses[v as usize] += 1;
-        }
-    }
-    outward.iter().zip(uses).map(|(&o, n)| if n == 2 { o } else { DVec3::ZERO }).collect()
-}
-
-/// Steps per `reach` of the march in [`half_width`].
-const WIDTH_STEPS: usize = 64;
-
-/// The local half-width of the sheet `mesh` inward of vertex `v` along the in-plane unit
-/// direction `u`: the largest distance to the `boundary` edges on the way in, up to where it
-/// falls again (the outline's medial axis) or `reach` is passed.
-fn half_width(mesh: &PolyMesh, boundary: &[[u32; 2]], v: u32, u: DVec3, reach: f64) -> f64 {
-    let p = mesh.positions[v as usize];
-    let to_outline = |q: DVec3| {
-        boundary
-            .iter()
-            .map(|&[a, b]| {
-                let (a, b) = (mesh.positions[a as usize], mesh.positions[b as usize]);
-                let t = ((q - a).dot(b - a) / (b - a).length_squared().max(1e-24)).clamp(0.0, 1.0);
-                q.distance(a + t * (b - a))
-            })
-            .fold(f64::INFINITY, f64::min)
-    };
-    let mut best = 0.0;
-    for k in 1..=WIDTH_STEPS {
-        let d = to_outline(p + (k as f64 / WIDTH_STEPS as f64) * reach * u);
-        if d < best {
-            break;
-        }
-        best = d;
-    }
-    best
-}
-
-/// The moves of all vertices given those of some (`fixed`), extended harmonically
-/// (Gauss-Seidel, [`EXTENSION_SWEEPS`]) over the edge `neighbours`.
-fn extend_moves(neighbours: &[Vec<u32>], fixed: &[Option<DVec3>]) -> Vec<DVec3> {
-    let mut moves: Vec<DVec3> = fixed.iter().map(|m| m.unwrap_or(DVec3::ZERO)).collect();
-    for _ in 0..EXTENSION_SWEEPS {
-        for v in (0..moves.len()).filter(|&v| fixed[v].is_none() && !neighbours[v].is_empty()) {
-            moves[v] = neighbours[v].iter().map(|&u| moves[u as usize]).sum::<DVec3>() / neighbours[v].len() as f64;
-        }
-    }
-    moves
-}
-
-/// Moves the rim vertices of the slab cage `cage` (sheet normal `normal`) in-plane from the
-/// proposal's outline to the centres of the members' end balls, where a medial sheet ends (one
-/// radius inside a slab's flat end): each by d = min(r, [`NARROW_INSET`] of its [`half_width`])
-/// off its boundary edges (along their bisector, by d / cos(half the turn) at a convex
-/// corner), these moves smoothed along the boundary ([`RIM_SMOOTHING`]) and extended
-/// harmonically to the vertices inside, then [`untangle`]d; a quad left not convex holds its vertices, and so does a rim
-/// vertex taken past its end ball's centre (up to [`INSET_ROUNDS`], else the cage stays).
-/// The moves are recorded, reversed, in [`Cage::outline_offset`]: the solid dilates the net on
-/// the outline as before ([`Cage::on_outline`]), so the part keeps the outline while the balls
-/// describe it as a medial sheet does. Without this the balls of the rim vertices, which sit
-/// on the outline, reach a radius past it: on the top3d cantilever the balls-to-proposal
-/// distance falls from 3.79 to 2.83 % of the diagonal.
-pub fn inset_rims(cage: &mut Cage, normal: DVec3) {
-    let mesh = &cage.mesh;
-    let n = mesh.positions.len();
-    let outward = rim_outward(mesh, normal);
-    let boundary: Vec<[u32; 2]> = polygon_edge_faces(&mesh.faces).into_iter().filter(|(_, f)| f.len() == 1).map(|(e, _)| e).collect();
-    let mut rim_neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
-    for &[a, b] in &boundary {
-        rim_neighbours[a as usize].push(b);
-        rim_neighbours[b as usize].push(a);
-    }
-    // Per rim vertex: the inward unit bisector, times 1 / cos(half the turn) at a convex corner
-    // (a distance d off both sides; at a reflex one the end balls round the corner off at d).
-    let step: Vec<DVec3> = (0..n)
-        .map(|v| {
-            let u = -outward[v].normalize_or_zero();
-            let convex = rim_neighbours[v].iter().map(|&a| mesh.positions[a as usize] - mesh.positions[v]).sum::<DVec3>().dot(u) > 0.0;
-            if convex { u * (2.0 / outward[v].length()).min(MAX_CORNER) } else { u }
-        })
-        .collect();
-    let target: Vec<DVec3> = (0..n)
-        .map(|v| {
-            if step[v] == DVec3::ZERO {
-                return DVec3::ZERO;
-            }
-            let r = cage.radii[v];
-            r.min(NARROW_INSET * half_width(mesh, &boundary, v as u32, step[v].normalize(), 2.0 * r / NARROW_INSET)) * step[v]
-        })
-        .collect();
-    let neighbours = polygon_neighbours(n, &mesh.faces);
-    let sign = orientation(mesh, normal);
-    let convex_before: Vec<bool> = mesh.faces.iter().map(|f| is_convex(&mesh.positions, f, normal, sign)).collect();
-    // The moves with the `held` vertices kept in place.
-    let moves = |held: &[bool]| -> Vec<DVec3> {
-        let mut rim: Vec<DVec3> = (0..n).map(|v| if held[v] { DVec3::ZERO } else { target[v] }).collect();
-        for _ in 0..RIM_SMOOTHING {
-            rim = (0..n)
-                .map(|v| match rim_neighbours[v][..] {
-                    [a, b] if !held[v] => 0.25 * (2.0 * rim[v] + rim[a as usize] + rim[b as usize]),
-                    _ => rim[v],
-                })
-                .collect();
-        }
-        let fixed: Vec<Option<DVec3>> = (0..n).map(|v| (!rim_neighbours[v].is_empty() || held[v]).then_some(rim[v])).collect();
-        extend_moves(&neighbours, &fixed)
-    };
-    let mut held = vec![false; n];
-    let mut moved = mesh.clone();
-    for _ in 0..INSET_ROUNDS {
-        moved.positions = mesh.positions.iter().zip(moves(&held)).map(|(&p, d)| p + d).collect();
-        untangle_holding(&mut moved, normal, &held);
-        // Quads left not convex hold their vertices, and so does a rim vertex the untangling
-        // took farther than its end ball's centre.
-        let beyond = |v: usize| mesh.positions[v].distance(moved.positions[v]) > cage.radii[v] * step[v].length().max(1.0) + 1e-9;
-        let bad: Vec<u32> = (0..moved.faces.len())
-            .filter(|&f| convex_before[f] && !is_convex(&moved.positions, &moved.faces[f], normal, sign))
-            .flat_map(|f| moved.faces[f].iter().copied())
-            .chain((0..n as u32).filter(|&v| !held[v as usize] && !rim_neighbours[v as usize].is_empty() && beyond(v as usize)))
-            .collect();
-        if bad.is_empty() {
-            cage.outline_offset = mesh.positions.iter().zip(&moved.positions).map(|(&from, &to)| from - to).collect();
-            cage.mesh = moved;
-            return;
-        }
-        bad.into_iter().for_each(|v| held[v as usize] = true);
-    }
 }
 
 #[cfg(test)]
@@ -670,83 +478,6 @@ mod tests {
     #[test]
     fn a_cube_is_no_slab() {
         assert!(mid_surface(&box_mesh(DVec3::splat(10.0), 0.0), &SlabOptions::default()).is_none());
-    }
-
-    /// A planar cage of `nx` x `nz` quads of `sx` x `sz` in the x-z plane from the origin (the
-    /// mid-plane y = 0 of a slab), `radius` at every vertex.
-    fn grid_cage(nx: usize, nz: usize, sx: f64, sz: f64, radius: f64) -> Cage {
-        let positions: Vec<DVec3> = (0..=nz).flat_map(|j| (0..=nx).map(move |i| DVec3::new(i as f64 * sx, 0.0, j as f64 * sz))).collect();
-        let w = (nx + 1) as u32;
-        let faces = (0..nz as u32).flat_map(|j| (0..nx as u32).map(move |i| vec![j * w + i, j * w + i + 1, (j + 1) * w + i + 1, (j + 1) * w + i])).collect();
-        let n = positions.len();
-        let mesh = PolyMesh { positions, faces, group_names: vec!["sheet0".into()], face_group: vec![0; nx * nz] };
-        Cage { mesh, radii: vec![radius; n], vertex_group: vec![0; n], ..Cage::default() }
-    }
-
-    /// Distance from `p` (in the x-z plane) to the outline of the rectangle `[0, x] x [0, z]`,
-    /// negative outside it.
-    fn inside_rectangle(p: DVec3, x: f64, z: f64) -> f64 {
-        p.x.min(x - p.x).min(p.z).min(z - p.z)
-    }
-
-    #[test]
-    fn slab_rims_move_to_their_end_balls_centres_and_the_net_keeps_the_outline() {
-        // A 30 x 24 plate 3 thick (r = 1.5): wide everywhere, so every rim vertex moves the
-        // whole radius off its side, where a medial sheet ends and its ball touches the flat end.
-        let (r, before) = (1.5, grid_cage(30, 24, 1.0, 1.0, 1.5));
-        let mut cage = before.clone();
-        inset_rims(&mut cage, DVec3::Y);
-        let p = &cage.mesh.positions;
-        let boundary: Vec<usize> = (0..p.len()).filter(|&v| inside_rectangle(before.mesh.positions[v], 30.0, 24.0) < 1e-9).collect();
-        for &v in &boundary {
-            // In the plane, inside the outline, no farther than a radius from it.
-            let d = inside_rectangle(p[v], 30.0, 24.0);
-            assert!(p[v].y == 0.0 && d > 0.0 && d <= r + 1e-9, "{} -> {}", before.mesh.positions[v], p[v]);
-        }
-        // The middles of the sides, beyond the smoothing's reach of the corners, lie a radius
-        // inside.
-        for v in [15, 31 * 12, 31 * 12 + 30, 31 * 24 + 15] {
-            assert!((inside_rectangle(p[v], 30.0, 24.0) - r).abs() < 1e-9, "{}", p[v]);
-        }
-        assert!(all_convex(&cage.mesh, DVec3::Y));
-        // The net the solid dilates is the cage as it was.
-        let net = cage.on_outline();
-        assert!(net.outline_offset.is_empty());
-        for (a, b) in net.mesh.positions.iter().zip(&before.mesh.positions) {
-            assert!(a.distance(*b) < 1e-12, "{a} {b}");
-        }
-    }
-
-    #[test]
-    fn a_member_narrower_than_its_thickness_keeps_a_strip_between_its_sides() {
-        // A strip 1 wide (two quads across) of a slab 3 thick: half-width 0.5 < r = 1.5, so each
-        // side moves at most NARROW_INSET x 0.5 and the sides stay apart.
-        let mut cage = grid_cage(40, 2, 1.0, 0.5, 1.5);
-        let before = cage.mesh.positions.clone();
-        inset_rims(&mut cage, DVec3::Y);
-        let p = &cage.mesh.positions;
-        for v in 0..p.len() {
-            let off = (p[v].z - before[v].z).abs();
-            assert!(off <= NARROW_INSET * 0.5 + 1e-9, "{} -> {}", before[v], p[v]);
-        }
-        let w = 41;
-        for i in 0..w {
-            assert!(p[2 * w + i].z - p[i].z >= (1.0 - NARROW_INSET) - 1e-9, "{} {}", p[i], p[2 * w + i]);
-            // The middle row stays on the strip's axis (both sides move alike).
-            assert!((p[w + i].z - 0.5).abs() < 1e-9, "{}", p[w + i]);
-        }
-        assert!(all_convex(&cage.mesh, DVec3::Y));
-    }
-
-    #[test]
-    fn refinement_keeps_the_net_on_the_outline() {
-        let mut cage = grid_cage(8, 6, 1.0, 1.0, 1.0);
-        inset_rims(&mut cage, DVec3::Y);
-        let (a, b) = (crate::refine::refine(&cage).on_outline(), crate::refine::refine(&cage.on_outline()));
-        assert_eq!(a.mesh.faces, b.mesh.faces);
-        for (p, q) in a.mesh.positions.iter().zip(&b.mesh.positions) {
-            assert!(p.distance(*q) < 1e-12, "{p} {q}");
-        }
     }
 
     /// Whether every corner of every face turns the same way about `normal` as the faces' total.

@@ -2,7 +2,6 @@
 
 use std::collections::BTreeMap;
 
-use glam::DVec3;
 use medialcad_mesh::PolyMesh;
 
 /// A quad control cage (paper section 3.3): `mesh` holds the vertices, the faces (quads; junction
@@ -11,7 +10,7 @@ use medialcad_mesh::PolyMesh;
 /// (the radius group a vertex belongs to, for editing and optimization); `rim_hints` names the
 /// groups whose rims the cage stage sets (see [`RimHint`]); `filled_holes` lists the holes of
 /// the medial sheets that the cage covers (see [`FilledHole`]), `rim_moves` the rim vertices
-/// moved off the outline, `outline_offset` the moves that put the rims back on it.
+/// moved off the outline.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Cage {
     pub mesh: PolyMesh,
@@ -22,24 +21,6 @@ pub struct Cage {
     /// Rim vertices of a slab cage moved off the proposal's outline to untangle its quads
     /// ([`crate::slab`]).
     pub rim_moves: Vec<RimMove>,
-    /// Per vertex, the in-plane move from the cage vertex to the solid's control net: a slab
-    /// cage's rim vertices sit at the centres of the members' end balls inside the outline and
-    /// the vertices inside moved along ([`crate::slab::inset_rims`]); the net keeps the
-    /// outline ([`Cage::on_outline`]). Empty for none.
-    pub outline_offset: Vec<DVec3>,
-}
-
-impl Cage {
-    /// The cage with its vertices moved by their [`Cage::outline_offset`], its rims on the
-    /// proposal's outline, and no offsets left: the net the solid dilates (its flat slab rims
-    /// end at the outline, which the cage's end balls touch).
-    pub fn on_outline(&self) -> Cage {
-        let mut cage = self.clone();
-        for (p, d) in cage.mesh.positions.iter_mut().zip(std::mem::take(&mut cage.outline_offset)) {
-            *p += d;
-        }
-        cage
-    }
 }
 
 /// A rim vertex the slab cage's untangling moved off the outline (from, to).

@@ -16,8 +16,7 @@ use crate::rim::{add_rims, RimContext};
 use crate::wedge::{wedges, BOTTOM, TOP};
 use crate::{Solid, SolidError, SolidOptions};
 
-/// Thicken `cage` into a closed solid: its rim vertices moved onto the proposal's outline by
-/// their `Cage::outline_offset` ([`Cage::on_outline`]), every cage vertex is offset by its radius (times the
+/// Thicken `cage` into a closed solid: every cage vertex is offset by its radius (times the
 /// group's dilation factor) against the face planes of each wedge around it, both sides of every
 /// face are kept with outward winding, and every boundary is closed by a rim. Faces that cannot
 /// be dilated (degenerate, duplicated or folded onto a neighbour, see [`crate::CageRepair`]) are removed
@@ -27,7 +26,6 @@ use crate::{Solid, SolidError, SolidOptions};
 /// [`crate::Fold`]) are listed in [`Solid::folds`].
 pub fn build_solid(cage: &Cage, options: &SolidOptions) -> Result<Solid, SolidError> {
     validate(cage)?;
-    let cage = &cage.on_outline();
     options.validate(&cage.mesh.group_names)?;
     let Repaired {
         cage,
@@ -184,13 +182,6 @@ fn validate(cage: &Cage) -> Result<(), SolidError> {
             what: "vertex_group",
             positions: n,
             len: cage.vertex_group.len(),
-        });
-    }
-    if !cage.outline_offset.is_empty() && cage.outline_offset.len() != n {
-        return Err(SolidError::LengthMismatch {
-            what: "outline_offset",
-            positions: n,
-            len: cage.outline_offset.len(),
         });
     }
     let faces = cage.mesh.faces.len();

@@ -194,34 +194,3 @@ fn outline_rims_short_of_a_design_box_face_reach_out_to_it() {
     assert!(lo.cmpge(glam::DVec3::ZERO).all() && hi.cmple(glam::DVec3::new(100.0, 60.0, 6.0)).all());
     assert!(lo.x < 0.01 && hi.x > 99.99 && lo.y < 0.01 && hi.y > 59.99, "{lo} {hi}");
 }
-
-#[test]
-fn a_cage_with_outline_offsets_dilates_its_net_on_the_outline() {
-    // The plate cage moved in its plane (as a slab cage's rims are moved to their end balls'
-    // centres), the moves recorded as outline offsets: the solid is the one of the plate cage.
-    let plate = plate_cage();
-    let mut moved = plate.clone();
-    moved.outline_offset = plate
-        .mesh
-        .positions
-        .iter()
-        .map(|p| glam::DVec3::new(0.3 * (0.1 * p.x).sin(), 0.3 * (0.1 * p.y).cos(), 0.0))
-        .collect();
-    for (p, d) in moved.mesh.positions.iter_mut().zip(&moved.outline_offset) {
-        *p -= *d;
-    }
-    let (a, b) = (
-        build_solid(&moved, &equal_area()).expect("solid"),
-        build_solid(&plate, &equal_area()).expect("solid"),
-    );
-    assert_eq!(a.control.faces, b.control.faces);
-    for (p, q) in a.control.positions.iter().zip(&b.control.positions) {
-        assert!(p.distance(*q) < 1e-12, "{p} {q}");
-    }
-    // Offsets for another vertex count are refused.
-    moved.outline_offset.pop();
-    assert!(matches!(
-        build_solid(&moved, &equal_area()),
-        Err(SolidError::LengthMismatch { what: "outline_offset", .. })
-    ));
-}
