@@ -205,8 +205,13 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         CageSize::Faces(n) => Some(n),
     };
     let mut cages = Vec::new();
-    for segmentation in &segmentations {
-        cages.extend(segmentation_cages(&pruned, segmentation, surface, options, budget, progress)?);
+    for (k, segmentation) in segmentations.iter().enumerate() {
+        match segmentation_cages(&pruned, segmentation, surface, options, budget, progress) {
+            Ok(more) => cages.extend(more),
+            // The wide segmentation only adds candidates: when it fails, the default one's stand.
+            Err(_) if k > 0 => {}
+            Err(e) => return Err(e),
+        }
     }
     if cages.is_empty() {
         return Err(CageError::NoSheet(format!("{} medial faces, no sheet above the noise limit and no tube", pruned.faces.len())));

@@ -19,7 +19,7 @@
 //! rounds every convex edge by `r (1 / sin a - 1)` (0.41 r at a box edge; SimJEB 252, r up to
 //! 22 mm: 4.2 % of the diagonal). So a covered ball that reaches farther than
 //! [`PruneOptions::max_erosion`] (3 % of the diagonal, the tolerance) beyond the
-//! uncovered balls is kept, with its branch (see [`dropped_vertices`]): thin members and noise
+//! uncovered balls is kept, with the balls that cover it (one level, see [`dropped_vertices`]): thin members and noise
 //! bumps lose less and are pruned as before. Measured on the seven cage cases (swept-ball
 //! Hausdorff, cage to proposal / proposal to cage, % of the diagonal): at 3 % only 252 changes,
 //! 3.45 / 4.55 -> 3.14 / 4.43 (its pruned balls then lie within 0.5 % of the proposal but at
@@ -61,8 +61,8 @@ impl Default for PruneOptions {
 /// r_u`, an upper bound of how far the union of the uncovered balls falls short of the ball)
 /// nor does its grown ball cover the grown ball of one that does. The corner branch of a
 /// convex edge of wedge angle `2a` reaches `r (1 / sin a - 1)` beyond the sheet's last ball of
-/// radius `r` (0.41 r for a box edge): of thick parts it is kept whole, of thin ones and the
-/// small bumps of noise it goes.
+/// radius `r` (0.41 r for a box edge): of thick parts its far balls stay with the balls that
+/// cover them (one level, not the whole chain), of thin ones and the small bumps of noise it goes.
 pub fn dropped_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
     let mut covered = covered_vertices(medial, options);
     let limit = options.max_erosion * ball_diagonal(medial);

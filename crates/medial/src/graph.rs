@@ -71,7 +71,7 @@ impl Adjacency {
             }
             (lens, items)
         };
-        // One marker array per thread, shared by its chunks: a row marks with its own index,
+        // One marker array per rayon job (map_init's set-up), shared by its chunks: a row marks with its own index,
         // which no other row uses.
         let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK)).into_par_iter().map_init(|| vec![u32::MAX; n], chunk_rows).collect();
         let mut offsets = Vec::with_capacity(n + 1);

@@ -198,7 +198,7 @@ fn remesh_to_tolerance(
             options.max_deviation
         )));
     }
-    let tolerance = options.max_deviation * mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi));
+    let tolerance = options.max_deviation * target::diagonal(mesh);
     let shortest = target::shortest_default_length(mesh);
     let mut l = default_target_length(mesh, &TriangleBvh::new(mesh));
     let mut refinements = 0;

@@ -18,7 +18,7 @@ pub const MAX_REFINEMENTS: usize = 4;
 /// Margin on the sagitta estimate of the length that meets the tolerance (so every step
 /// shortens L by at least a tenth).
 const REFINE_MARGIN: f64 = 0.9;
-/// Largest refinement in one step (a factor on L).
+/// The smallest factor on L in one refinement step (L shrinks at most by half).
 const SMALLEST_STEP: f64 = 0.5;
 
 /// Default target edge length: median local thickness / 3 (about three edges across a typical
@@ -52,7 +52,8 @@ pub fn refined_length(l: f64, deviation: f64, tolerance: f64, shortest: f64) -> 
     (l * factor).max(shortest)
 }
 
-fn diagonal(mesh: &TriMesh) -> f64 {
+/// The bounding-box diagonal of `mesh` (0 when empty).
+pub(crate) fn diagonal(mesh: &TriMesh) -> f64 {
     mesh.bbox().map_or(0.0, |(lo, hi)| lo.distance(hi))
 }
 
