@@ -4,22 +4,19 @@
 //! of the proposal's bounding-box diagonal in both directions (an independent measure against
 //! the proposal geometry).
 
+mod common;
+
 use std::path::PathBuf;
 
 use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, Cage, CageOptions, HausdorffOptions};
-use medialcad_medial::{medial_axis, MedialOptions};
-use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::progress::NoProgress;
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 use medialcad_mesh::TriMesh;
 
 /// The repaired and remeshed cantilever and its automatic cage, as the CLI makes them.
 fn cantilever_cage() -> (TriMesh, TriMesh, Cage) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/cantilever_top3d/cantilever_60x4x20.stl");
-    let (repaired, _) = check_and_repair(&read_tri_mesh(path).expect("read"), &RepairOptions::default()).expect("repair");
-    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
-    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    let common::Prepared { repaired, remeshed, medial } = common::prepare(&read_tri_mesh(path).expect("read"));
     let cage = build_cage(&medial, &remeshed, &CageOptions::default(), &NoProgress).expect("cage");
     (repaired, remeshed, cage)
 }

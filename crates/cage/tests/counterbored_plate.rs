@@ -4,15 +4,15 @@
 //! the cage of the two ([`CageOptions::wide_segmentation`]) is no worse than the first's by the
 //! swept-ball Hausdorff distance and fits the face budget.
 
+mod common;
+
 use glam::DVec3;
 use medialcad_cage::prune::{prune_medial, PruneOptions};
 use medialcad_cage::sheets::{mean_normal, segment_sheets, segment_sheets_linked};
 use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, CageOptions, HausdorffOptions};
-use medialcad_medial::{medial_axis, MedialMesh, MedialOptions};
-use medialcad_mesh::check::{check_and_repair, RepairOptions};
+use medialcad_medial::MedialMesh;
 use medialcad_mesh::contour::marching_cubes;
 use medialcad_mesh::progress::NoProgress;
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 use medialcad_mesh::TriMesh;
 
 /// Plate extent (mm): 90 x 40 x 16.
@@ -48,11 +48,8 @@ fn plate() -> (TriMesh, MedialMesh) {
             }
         }
     }
-    let raw = marching_cubes(&values, dims, origin, h, 0.0);
-    let (repaired, _) = check_and_repair(&raw, &RepairOptions::default()).expect("repair");
-    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
-    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial").medial;
-    (remeshed, medial)
+    let prepared = common::prepare(&marching_cubes(&values, dims, origin, h, 0.0));
+    (prepared.remeshed, prepared.medial)
 }
 
 #[test]

@@ -12,19 +12,12 @@ use medialcad_cage::curves::extract_curves;
 use medialcad_cage::prune::prune_medial;
 use medialcad_cage::sheets::segment_sheets;
 use medialcad_cage::CageOptions;
-use medialcad_medial::{medial_axis, MedialOptions};
-use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::io::read_tri_mesh;
-use medialcad_mesh::progress::NoProgress;
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 
 #[test]
 fn junction_nodes_of_simjeb_440_are_placed_and_keep_loops_apart() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/simjeb/440.obj");
-    let raw = read_tri_mesh(path).expect("read 440");
-    let (repaired, _) = check_and_repair(&raw, &RepairOptions::default()).expect("repair");
-    let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
-    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    let common::Prepared { repaired, medial, .. } = common::prepare(&read_tri_mesh(path).expect("read 440"));
     let options = CageOptions::default();
     let pruned = prune_medial(&medial, &options.prune);
     let segmentation = segment_sheets(&pruned, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());

@@ -18,11 +18,26 @@ pub fn analytic(name: &str) -> PathBuf {
 
 /// The remeshed surface and its welded medial surface for an analytic case.
 pub fn medial_of(name: &str) -> (TriMesh, MedialMesh) {
-    let raw = read_tri_mesh(analytic(name)).expect("read case");
-    let (repaired, _) = check_and_repair(&raw, &RepairOptions::default()).expect("repair");
+    let prepared = prepare(&read_tri_mesh(analytic(name)).expect("read case"));
+    (prepared.remeshed, prepared.medial)
+}
+
+/// A surface as the CLI prepares it for the cage stage.
+pub struct Prepared {
+    /// After the input check's repairs.
+    pub repaired: TriMesh,
+    /// Isotropically remeshed at the default edge.
+    pub remeshed: TriMesh,
+    /// The welded medial surface at the default MAT options.
+    pub medial: MedialMesh,
+}
+
+/// `raw` repaired, remeshed and its medial surface computed, all at the defaults.
+pub fn prepare(raw: &TriMesh) -> Prepared {
+    let (repaired, _) = check_and_repair(raw, &RepairOptions::default()).expect("repair");
     let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default()).expect("remesh").mesh;
-    let result = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis");
-    (remeshed, result.medial)
+    let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress).expect("medial axis").medial;
+    Prepared { repaired, remeshed, medial }
 }
 
 /// For every cage vertex, whether it lies on a boundary edge (an edge of one face).
