@@ -323,7 +323,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     let segmentation = segment_sheets(&mid.sheet, options.min_sheet_area, options.max_fold_deg.to_radians(), options.max_cone_deg.to_radians());
     let mut curves = extract_curves(&mid.sheet, &segmentation, options.junction_reach);
     split_rims_at_faces(&mut curves, &segmentation, &mid);
-    let (normal, mid) = (mid.normal, mid.sheet);
+    let (normal, thin_flaps, mid) = (mid.normal, mid.thin_flaps, mid.sheet);
     // The automatic size is the face budget itself (a slab has no tube strips to leave room for).
     let sized = match options.size {
         CageSize::Auto => CageOptions { size: CageSize::Faces(auto_budget(options, surface)), ..options.clone() },
@@ -341,6 +341,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     cage.rim_hints = cage.mesh.group_names.iter().map(|g| (g.clone(), hint)).collect();
     cage.filled_holes = filled_holes;
     cage.rim_moves = rim_moves;
+    cage.thin_flaps = thin_flaps;
     Ok(Some(cage))
 }
 

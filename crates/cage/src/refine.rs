@@ -59,5 +59,6 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         rim_hints: cage.rim_hints.clone(),
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
+        thin_flaps: cage.thin_flaps.clone(),
     }
 }

@@ -12,6 +12,7 @@
 use std::collections::BTreeMap;
 
 use glam::DVec3;
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use medialcad_medial::MedialMesh;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::union_find::UnionFind;
@@ -19,7 +20,7 @@ use medialcad_mesh::{PolyMesh, TriMesh};
 
 use crate::curves::{Curves, Piece, PieceKind};
 use crate::sheets::Segmentation;
-use crate::types::RimMove;
+use crate::types::{RimMove, ThinFlap};
 
 /// Tolerances of [`mid_surface`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +36,8 @@ pub struct SlabOptions {
     /// Pieces of the mid-surface below this fraction of its area are dropped.
     pub min_island: f64,
     /// Rays with less material than this fraction of the median are left out (flaps of a few
-    /// voxels' skin, which would make a paper-thin solid).
+    /// voxels' skin, which would make a paper-thin solid); what of them no ball covers is
+    /// reported ([`ThinFlap`]).
     pub min_radius: f64,
     /// Grid nodes closer than this fraction of the slab's thickness to a bounding-box face take
     /// the most material of the rays between them and that depth: a member ending at the face meets it with its whole section
@@ -61,6 +63,8 @@ pub struct MidSurface {
     pub face_gap: f64,
     /// The slab's axis (the sheet's normal).
     pub normal: DVec3,
+    /// The thin material left out that no ball of the sheet covers.
+    pub thin_flaps: Vec<ThinFlap>,
 }
 
 /// The mid-surface sheet of the closed `surface` when it is a slab along a coordinate axis (see
@@ -211,9 +215,13 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
     }
     let mut sorted = radii.clone();
     sorted.sort_by(f64::total_cmp);
-    let thin = options.min_radius * sorted[sorted.len() / 2];
-    for slot in node.iter_mut().filter(|n| **n != u32::MAX) {
+    let median = sorted[sorted.len() / 2];
+    let thin = options.min_radius * median;
+    // The thin rays left out: (grid node, ball centre, material length).
+    let mut thin_rays = Vec::new();
+    for (g, slot) in node.iter_mut().enumerate().filter(|(_, n)| **n != u32::MAX) {
         if radii[*slot as usize] < thin {
+            thin_rays.push((g, centres[*slot as usize], 2.0 * radii[*slot as usize]));
             *slot = u32::MAX;
         }
     }
@@ -234,11 +242,64 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
     if faces.is_empty() {
         return None;
     }
+    let mut kept: Vec<u32> = faces.iter().flatten().copied().collect();
+    kept.sort_unstable();
+    kept.dedup();
+    let kept: Vec<DVec3> = kept.iter().map(|&v| centres[v as usize]).collect();
+    let thin_flaps = thin_flaps(&thin_rays, &kept, nj, median, h * h);
     let edges = medialcad_medial::types::edges_with_isolated(&faces, &[]);
     let touching = vec![Vec::new(); centres.len()];
     let sheet = MedialMesh { centres, radii, edges, faces, touching };
     let box_faces = vec![(i, lo[i]), (i, hi[i]), (j, lo[j]), (j, hi[j])];
-    Some(MidSurface { sheet, faces: box_faces, face_gap: shift, normal: axis })
+    Some(MidSurface { sheet, faces: box_faces, face_gap: shift, normal: axis, thin_flaps })
+}
+
+/// The [`ThinFlap`]s among the `thin` rays left out of a grid of `nj` columns ((grid node,
+/// centre, material length), ascending by node): those farther than `reach` from every `kept`
+/// node centre, in groups connected across the grid's edges and diagonals, each ray standing for `cell_area`; the
+/// largest volume first.
+fn thin_flaps(thin: &[(usize, DVec3, f64)], kept: &[DVec3], nj: usize, reach: f64, cell_area: f64) -> Vec<ThinFlap> {
+    if kept.is_empty() {
+        return Vec::new();
+    }
+    let coords: Vec<[f64; 3]> = kept.iter().map(|c| c.to_array()).collect();
+    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
+    let far: Vec<(usize, DVec3, f64, f64)> = thin
+        .iter()
+        .map(|&(g, c, m)| (g, c, m, tree.nearest_one::<SquaredEuclidean>(&c.to_array()).distance.sqrt()))
+        .filter(|&(.., d)| d > reach)
+        .collect();
+    let index: BTreeMap<usize, u32> = far.iter().enumerate().map(|(k, f)| (f.0, k as u32)).collect();
+    let mut sets = UnionFind::new(far.len());
+    for (k, &(g, ..)) in far.iter().enumerate() {
+        // The neighbours after it: right, and the three below (diagonals too: a slanted strand
+        // of rays is one flap).
+        let (col, last) = (g % nj, g % nj + 1 == nj);
+        let below = [(col > 0).then(|| g + nj - 1), Some(g + nj), (!last).then_some(g + nj + 1)];
+        for n in [(!last).then_some(g + 1)].into_iter().chain(below).flatten() {
+            if let Some(&other) = index.get(&n) {
+                sets.union(k as u32, other);
+            }
+        }
+    }
+    let mut groups: BTreeMap<u32, Vec<usize>> = BTreeMap::new();
+    for k in 0..far.len() {
+        groups.entry(sets.find(k as u32)).or_default().push(k);
+    }
+    let mut flaps: Vec<ThinFlap> = groups
+        .values()
+        .map(|members| {
+            let centre = members.iter().map(|&k| far[k].1).sum::<DVec3>() / members.len() as f64;
+            ThinFlap {
+                centre: centre.to_array(),
+                volume: members.iter().map(|&k| far[k].2).sum::<f64>() * cell_area,
+                reach: members.iter().map(|&k| far[k].3).fold(0.0, f64::max),
+                max_thickness: members.iter().map(|&k| far[k].2).fold(0.0, f64::max),
+            }
+        })
+        .collect();
+    flaps.sort_by(|a, b| b.volume.total_cmp(&a.volume));
+    flaps
 }
 
 /// A run along a box face is kept straight when it is at least this many of its sheet's mean
@@ -473,6 +534,29 @@ mod tests {
         }).sum();
         // The grid covers the silhouette up to a small gap inside its edges.
         assert!(area < 800.0 && area > 800.0 * 0.995, "{area}");
+    }
+
+    #[test]
+    fn a_thin_flap_beyond_the_outline_is_reported_and_left_out() {
+        // The 40 x 3 x 20 plate (slab along y) with a flap 0.3 thick hanging 12 past its side x = 40
+        // (x 39..52, y 2..2.3, z 8..12; the two boxes overlap, which the ray crossings tolerate).
+        let mut slab = box_mesh(DVec3::new(40.0, 3.0, 20.0), 0.0);
+        assert!(mid_surface(&slab, &SlabOptions { spacing: 0.01, ..SlabOptions::default() }).expect("a slab").thin_flaps.is_empty());
+        let flap = box_mesh(DVec3::new(13.0, 0.3, 4.0), 0.0);
+        let base = slab.positions.len() as u32;
+        slab.positions.extend(flap.positions.iter().map(|p| *p + DVec3::new(39.0, 2.0, 8.0)));
+        slab.triangles.extend(flap.triangles.iter().map(|t| t.map(|v| v + base)));
+        let mid = mid_surface(&slab, &SlabOptions { spacing: 0.01, ..SlabOptions::default() }).expect("a slab");
+        // The sheet ends at the plate's side; of the flap, the part beyond the median radius
+        // (1.5) from the sheet's last nodes is reported: x from about 41.5 to the box face at 52.
+        assert!(mid.sheet.faces.iter().flatten().all(|&v| mid.sheet.centres[v as usize].x < 40.0), "the flap is left out of the sheet");
+        let [flap] = &mid.thin_flaps[..] else { panic!("one flap: {:?}", mid.thin_flaps) };
+        let expected = 0.3 * 4.0 * (52.0 - 41.5);
+        assert!((flap.volume - expected).abs() < 0.1 * expected, "{flap:?}");
+        assert!((flap.max_thickness - 0.3).abs() < 1e-9, "{flap:?}");
+        assert!((flap.reach - 12.0).abs() < 0.5, "{flap:?}");
+        let centre = DVec3::from_array(flap.centre);
+        assert!(centre.distance(DVec3::new(46.75, 1.5, 10.0)) < 0.5, "{flap:?}");
     }
 
     #[test]

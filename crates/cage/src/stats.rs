@@ -35,6 +35,10 @@ pub struct CageStats {
     pub filled_holes: Vec<crate::types::FilledHole>,
     /// Rim vertices moved off the outline (see [`crate::types::RimMove`]).
     pub rim_moves: Vec<crate::types::RimMove>,
+    /// Thin material a slab cage leaves out (see [`crate::types::ThinFlap`]; not written when
+    /// there is none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub thin_flaps: Vec<crate::types::ThinFlap>,
 }
 
 /// The figures of `cage`.
@@ -59,6 +63,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         components: face_components(&edges, mesh.faces.len()),
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
+        thin_flaps: cage.thin_flaps.clone(),
     }
 }
 
@@ -81,7 +86,8 @@ pub fn face_roots(edges: &BTreeMap<[u32; 2], Vec<u32>>, n_faces: usize) -> Vec<u
 }
 
 /// What the automatic cage changed of the medial sheets, one line each for the user: the holes
-/// it meshed over (filled in the reconstruction) and the rim vertices it moved off the outline.
+/// it meshed over (filled in the reconstruction), the rim vertices it moved off the outline and
+/// the flaps of thin material a slab cage leaves out.
 pub fn cage_notes(cage: &Cage) -> Vec<String> {
     let mut notes: Vec<String> = cage
         .filled_holes
@@ -90,6 +96,12 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
         .collect();
     if let Some(largest) = cage.rim_moves.iter().map(|m| glam::DVec3::from_array(m.from).distance(glam::DVec3::from_array(m.to))).reduce(f64::max) {
         notes.push(format!("untangling the slab cage moved {} rim vertices off the outline (at most {largest:.3})", cage.rim_moves.len()));
+    }
+    for f in &cage.thin_flaps {
+        notes.push(format!(
+            "the slab cage leaves out a flap of thin material (volume {:.2}, at most {:.2} thick, reaching {:.2} beyond the sheet, about [{:.2}, {:.2}, {:.2}]): the reconstruction drops it",
+            f.volume, f.max_thickness, f.reach, f.centre[0], f.centre[1], f.centre[2]
+        ));
     }
     notes
 }

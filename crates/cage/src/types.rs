@@ -10,7 +10,7 @@ use medialcad_mesh::PolyMesh;
 /// (the radius group a vertex belongs to, for editing and optimization); `rim_hints` names the
 /// groups whose rims the cage stage sets (see [`RimHint`]); `filled_holes` lists the holes of
 /// the medial sheets that the cage covers (see [`FilledHole`]), `rim_moves` the rim vertices
-/// moved off the outline.
+/// moved off the outline, `thin_flaps` the material a slab cage leaves out.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Cage {
     pub mesh: PolyMesh,
@@ -21,6 +21,24 @@ pub struct Cage {
     /// Rim vertices of a slab cage moved off the proposal's outline to untangle its quads
     /// ([`crate::slab`]).
     pub rim_moves: Vec<RimMove>,
+    /// Flaps of thin material the slab mid-surface leaves out ([`crate::slab`]).
+    pub thin_flaps: Vec<ThinFlap>,
+}
+
+/// Material of a slab that its mid-surface leaves out (rays with less material than
+/// [`crate::slab::SlabOptions::min_radius`]) lying farther than the sheet's median radius from
+/// every node the sheet keeps, so that no ball of the cage covers it: a flap of the proposal's
+/// isosurface skin, which the reconstruction drops.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ThinFlap {
+    /// Centroid of its rays, on the mid-plane.
+    pub centre: [f64; 3],
+    /// Its material volume (material length times grid cell area, summed over its rays).
+    pub volume: f64,
+    /// The farthest of its rays from the sheet's nodes.
+    pub reach: f64,
+    /// The most material on one of its rays.
+    pub max_thickness: f64,
 }
 
 /// A rim vertex the slab cage's untangling moved off the outline (from, to).

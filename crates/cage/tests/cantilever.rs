@@ -41,3 +41,15 @@ fn the_cantilever_cage_reproduces_the_proposal_within_three_percent() {
     assert!(d.cage_to_proposal.max <= 0.03 * diagonal, "balls to proposal {:.2} % of the diagonal", 100.0 * d.cage_to_proposal.max / diagonal);
     assert!(d.proposal_to_cage.max <= 0.03 * diagonal, "proposal to balls {:.2} % of the diagonal", 100.0 * d.proposal_to_cage.max / diagonal);
 }
+
+/// The one flap of thin skin the slab cage leaves out is reported where rays along y through
+/// the proposal find it (a scan of the STL: x 40 to 50, z 1.2 to 4.5 above the bottom chord,
+/// 0.04 to 0.8 mm of material, its tip 4 mm short of the next member), and nothing else is.
+#[test]
+fn the_cantilever_cage_reports_the_skin_flap_it_leaves_out() {
+    let (_, _, cage) = cantilever_cage();
+    let [flap] = &cage.thin_flaps[..] else { panic!("one flap: {:?}", cage.thin_flaps) };
+    let [x, _, z] = flap.centre;
+    assert!((40.0..50.0).contains(&x) && (1.2..4.5).contains(&z), "{flap:?}");
+    assert!(flap.max_thickness < 1.0 && flap.volume < 2.0, "{flap:?}");
+}
