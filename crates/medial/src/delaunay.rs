@@ -1,7 +1,9 @@
 //! 3D Delaunay tetrahedralization of the surface samples with TetGen (through `tritet`), with
-//! the two sample-indexed tables the MAT walks on (TetGen's Delaunay output has neither): the
-//! tetrahedra incident to each sample and the Delaunay graph (each sample's Delaunay
-//! neighbours), both as compressed rows built by counting, not by hashing.
+//! the sample-indexed table the MAT walks on (TetGen's Delaunay output has none): the
+//! tetrahedra incident to each sample, as compressed rows built by counting, not by hashing.
+//! The Delaunay graph (each sample's Delaunay neighbours) follows from it
+//! ([`Adjacency::cell_neighbours`]); the MAT takes it from its pass over these rows
+//! ([`crate::medial_surface::select_faces`]).
 
 use glam::DVec3;
 use medialcad_mesh::sync::TETGEN_LOCK;
@@ -16,24 +18,21 @@ use crate::MedialError;
 pub struct Delaunay {
     /// The tetrahedra as indices of the input points.
     pub tets: Vec<[u32; 4]>,
-    /// Row `s`: the tetrahedra incident to sample `s`, ascending (the Voronoi vertices of its cell).
+    /// Row `s`: the tetrahedra incident to sample `s`, ascending (the Voronoi vertices of its
+    /// cell; empty for dropped duplicates).
     pub incident: Adjacency,
-    /// Row `s`: the Delaunay neighbours of sample `s`, ascending (empty for dropped duplicates).
-    pub graph: Adjacency,
 }
 
 impl Delaunay {
-    /// The tables of [`Delaunay`] for the tetrahedra `tets` of `n_points` points: the incidence
-    /// by a counting sort, then the graph from it in parallel.
+    /// The tetrahedra `tets` of `n_points` points with their incidence, by a counting sort.
     pub fn from_tets(n_points: usize, tets: Vec<[u32; 4]>) -> Self {
         let incident = Adjacency::from_cells(n_points, &tets);
-        let graph = incident.cell_neighbours(&tets);
-        Self { tets, incident, graph }
+        Self { tets, incident }
     }
 }
 
 /// The Delaunay tetrahedralization of `points` by TetGen (`generate_delaunay`), with the
-/// incidence and graph tables. TetGen drops (near-)duplicate points; its output points are
+/// incidence table. TetGen drops (near-)duplicate points; its output points are
 /// mapped back to the input by their exact coordinates, so dropped points are simply in no
 /// tetrahedron. Errors when TetGen fails, returns no tetrahedra or returns a point that is not an
 /// input point.
@@ -94,6 +93,7 @@ mod tests {
             .collect();
         pts.push(DVec3::splat(0.5));
         let d = delaunay(&pts).unwrap();
+        let graph = d.incident.cell_neighbours(&d.tets);
         assert!(d.tets.len() >= 12);
         let vol: f64 = d
             .tets
@@ -109,13 +109,13 @@ mod tests {
         for (s, row) in (0..pts.len()).map(|s| (s as u32, d.incident.neighbours(s))) {
             let expected: Vec<u32> = (0..d.tets.len() as u32).filter(|&t| d.tets[t as usize].contains(&s)).collect();
             assert_eq!(row, expected.as_slice());
-            for &v in d.graph.neighbours(s as usize) {
-                assert!(d.graph.neighbours(v as usize).contains(&s));
+            for &v in graph.neighbours(s as usize) {
+                assert!(graph.neighbours(v as usize).contains(&s));
                 assert!(row.iter().any(|&t| d.tets[t as usize].contains(&v)));
             }
         }
         // The centre sees all eight corners; a cube hull has 12 triangles (faces of one tet).
-        assert_eq!(d.graph.neighbours(8).len(), 8);
+        assert_eq!(graph.neighbours(8).len(), 8);
         let mut faces: Vec<[u32; 3]> = d
             .tets
             .iter()

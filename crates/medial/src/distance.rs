@@ -1,9 +1,9 @@
-//! Distance from a point to the nearest surface sample: the emptiness check of Voronoi vertices.
+//! Distance from a point to the nearest surface sample: the emptiness check of Voronoi vertices
+//! (k-d tree, built while TetGen runs) and the radii of moved medial balls (Delaunay walk).
 
 use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 
-use crate::delaunay::Delaunay;
 use crate::graph::Adjacency;
 
 /// Nearest-sample distance queries over a k-d tree of the samples.
@@ -35,21 +35,23 @@ impl SampleDistance {
 /// than a k-d tree or BVH query from deep inside the shape.
 pub struct DelaunayWalk<'a> {
     points: &'a [DVec3],
-    /// The Delaunay neighbours of each sample ([`Delaunay::graph`]).
+    /// The Delaunay neighbours of each sample
+    /// ([`crate::medial_surface::Selection::graph`]).
     graph: &'a Adjacency,
-    /// A sample in some tetrahedron (the start without a usable hint).
+    /// A sample with Delaunay neighbours (the start without a usable hint).
     fallback: Option<u32>,
 }
 
 impl<'a> DelaunayWalk<'a> {
-    /// The walk over the Delaunay graph of `points`.
-    pub fn new(points: &'a [DVec3], del: &'a Delaunay) -> Self {
-        Self { points, graph: &del.graph, fallback: del.tets.first().map(|t| t[0]) }
+    /// The walk over the Delaunay `graph` of `points`.
+    pub fn new(points: &'a [DVec3], graph: &'a Adjacency) -> Self {
+        let fallback = (0..graph.len()).find(|&s| !graph.neighbours(s).is_empty()).map(|s| s as u32);
+        Self { points, graph, fallback }
     }
 
     /// Distance from `c` to its nearest sample, walking from the nearest of `starts` (indices out
     /// of range or of samples in no tetrahedron are skipped; without a usable start the walk
-    /// begins at a vertex of the first tetrahedron). `f64::INFINITY` without tetrahedra.
+    /// begins at the first sample with neighbours). `f64::INFINITY` without tetrahedra.
     pub fn distance(&self, c: DVec3, starts: &[u32]) -> f64 {
         let usable = |s: u32| (s as usize) < self.points.len() && !self.graph.neighbours(s as usize).is_empty();
         let d2 = |s: u32| self.points[s as usize].distance_squared(c);
@@ -83,7 +85,8 @@ mod tests {
         let mut rng = medialcad_mesh::geometry::SplitMix64::new(3);
         let pts: Vec<DVec3> = (0..400).map(|_| DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64())).collect();
         let del = crate::delaunay::delaunay(&pts).expect("delaunay");
-        let walk = DelaunayWalk::new(&pts, &del);
+        let graph = del.incident.cell_neighbours(&del.tets);
+        let walk = DelaunayWalk::new(&pts, &graph);
         let kd = SampleDistance::new(&pts);
         for i in 0..200 {
             let c = DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()) * 1.2 - DVec3::splat(0.1);

@@ -47,8 +47,8 @@ impl Adjacency {
     /// Row `v`: the other vertices of the cells that contain `v`, ascending and unique (for
     /// tetrahedra: the Delaunay graph), from `self`, the rows of cells incident to each vertex
     /// ([`Adjacency::from_cells`] of `cells`). Rows are gathered in parallel chunks with a
-    /// marker array (one per thread) instead of a sort of the repeated corners; only the unique
-    /// ones are sorted.
+    /// marker array (one per thread, [`push_cell_neighbours`]) instead of a sort of the repeated
+    /// corners; only the unique ones are sorted.
     pub fn cell_neighbours<const K: usize>(&self, cells: &[[u32; K]]) -> Self {
         let n = self.len();
         let chunk_rows = |seen: &mut Vec<u32>, c: usize| {
@@ -57,27 +57,22 @@ impl Adjacency {
             let mut items = Vec::new();
             for v in rows {
                 let start = items.len();
-                seen[v] = v as u32;
-                for &cell in self.neighbours(v) {
-                    for &w in &cells[cell as usize] {
-                        if (w as usize) < n && seen[w as usize] != v as u32 {
-                            seen[w as usize] = v as u32;
-                            items.push(w);
-                        }
-                    }
-                }
-                items[start..].sort_unstable();
+                push_cell_neighbours(v, self.neighbours(v).iter().map(|&cell| &cells[cell as usize]), seen, &mut items);
                 lens.push(items.len() - start);
             }
             (lens, items)
         };
-        // One marker array per rayon job (map_init's set-up), shared by its chunks: a row marks with its own index,
-        // which no other row uses.
+        // One marker array per rayon job (map_init's set-up), shared by its chunks.
         let chunks: Vec<(Vec<usize>, Vec<u32>)> = (0..n.div_ceil(ROW_CHUNK)).into_par_iter().map_init(|| vec![u32::MAX; n], chunk_rows).collect();
-        let mut offsets = Vec::with_capacity(n + 1);
+        Self::from_row_chunks(chunks.iter().map(|(lens, items)| (lens.as_slice(), items.as_slice())))
+    }
+
+    /// Rows given as consecutive chunks of (row lengths, concatenated rows), in order.
+    pub(crate) fn from_row_chunks<'a>(chunks: impl Iterator<Item = (&'a [usize], &'a [u32])> + Clone) -> Self {
+        let mut offsets = Vec::with_capacity(chunks.clone().map(|c| c.0.len()).sum::<usize>() + 1);
         offsets.push(0);
-        let mut items = Vec::with_capacity(chunks.iter().map(|c| c.1.len()).sum());
-        for (lens, chunk_items) in &chunks {
+        let mut items = Vec::with_capacity(chunks.clone().map(|c| c.1.len()).sum());
+        for (lens, chunk_items) in chunks {
             for &l in lens {
                 offsets.push(offsets[offsets.len() - 1] + l);
             }
@@ -152,6 +147,24 @@ impl Adjacency {
             _ => &[],
         }
     }
+}
+
+/// Appends to `out` the vertices below `seen.len()` of the `cells` that contain `v`, except `v`,
+/// ascending and unique (row `v` of [`Adjacency::cell_neighbours`]). `seen` is a marker array
+/// over the vertices that no row before has marked with `v`: a row marks with its own index,
+/// which no other row uses, so one array serves all rows without clearing.
+pub(crate) fn push_cell_neighbours<'a, const K: usize>(v: usize, cells: impl Iterator<Item = &'a [u32; K]>, seen: &mut [u32], out: &mut Vec<u32>) {
+    let (n, start) = (seen.len(), out.len());
+    seen[v] = v as u32;
+    for cell in cells {
+        for &w in cell {
+            if (w as usize) < n && seen[w as usize] != v as u32 {
+                seen[w as usize] = v as u32;
+                out.push(w);
+            }
+        }
+    }
+    out[start..].sort_unstable();
 }
 
 /// `iterations` Jacobi umbrella steps `p += factor * (mean of neighbours - p)` for each factor of

@@ -3,8 +3,9 @@
 //! single-layer medial surface as a Voronoi subcomplex, and the paper's post-processing.
 //!
 //! Stages of [`medial_axis`]: [`samples`] (pre-smoothing, normals) -> [`delaunay`] ->
-//! [`voronoi`] (circumcentres, inside test) -> [`poles`] beside [`medial_surface`] (with the
-//! poles of uncovered samples, [`coverage`]) -> [`postprocess`]; [`ma_format`] reads and writes the `.ma` exchange format.
+//! [`voronoi`] (circumcentres, inside test) -> [`medial_surface`] (the face selection, which
+//! also gives the Delaunay graph and the inner poles) with [`poles`] beside it (and the poles of
+//! uncovered samples, [`coverage`]) -> [`postprocess`]; [`ma_format`] reads and writes the `.ma` exchange format.
 
 pub mod coverage;
 pub mod delaunay;
@@ -150,9 +151,9 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         )
     });
     // TetGen runs on one thread under its lock: what does not need the tetrahedra (the normals,
-    // the ray-crossing grid of the inside test, the surface edges and their mean length) is
-    // built on the other threads meanwhile.
-    let (del, ((normals, crossings), (surface_edges, mean_edge))) = stage(progress, &mut stats, "delaunay", || {
+    // the ray-crossing grid of the inside test, the k-d tree of the emptiness check, the surface
+    // edges and their mean length) is built on the other threads meanwhile.
+    let (del, ((normals, crossings), ((surface_edges, mean_edge), near))) = stage(progress, &mut stats, "delaunay", || {
         rayon::join(
             || delaunay::delaunay(&smoothed.positions),
             || {
@@ -164,9 +165,14 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
                         )
                     },
                     || {
-                        let edges = neighbours.sorted_edges();
-                        let mean = mean_length(&surface.positions, &edges);
-                        (edges, mean)
+                        rayon::join(
+                            || {
+                                let edges = neighbours.sorted_edges();
+                                let mean = mean_length(&surface.positions, &edges);
+                                (edges, mean)
+                            },
+                            || distance::SampleDistance::new(&smoothed.positions),
+                        )
                     },
                 )
             },
@@ -174,36 +180,34 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
     });
     let del = del?;
     let points = &smoothed.positions;
-    let nearest = distance::DelaunayWalk::new(points, &del);
-    let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &nearest, &crossings));
+    let vor = stage(progress, &mut stats, "voronoi", || voronoi::voronoi_vertices(points, &normals, &del, &near, &crossings));
     // The pole mesh takes over the surface's triangles (the samples keep their positions).
     let surface_triangles = std::mem::take(&mut smoothed.triangles);
     stats.tetrahedra = del.tets.len();
     stats.inside_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Inside).count();
     stats.degenerate_vertices = vor.class.iter().filter(|&&c| c == voronoi::VertexClass::Degenerate).count();
-    // Radius of a moved centre: the distance to the nearest sample, the empty-ball radius that
-    // the Voronoi vertices have by construction (Delaunay emptiness), so no sample is ever
-    // inside a re-measured ball; found exactly by a Delaunay walk from the ball's touching
-    // samples (see [`distance::DelaunayWalk`]).
-    let radius_at = |c: glam::DVec3, touching: &[u32]| nearest.distance(c, touching);
     let criteria = medial_surface::FaceCriteria {
         min_edge_length: 2.0 * options.lambda_fraction * mean_edge,
         min_separation_angle: options.min_separation_angle_deg.to_radians(),
     };
-    // The pole mesh needs only the Voronoi vertices: it is built beside the subcomplex's faces;
-    // the poles of uncovered samples, which need its vertices, beside the sort of its edges.
-    let ((poles, fallbacks), raw) = stage(progress, &mut stats, "poles and medial surface", || {
-        let ((cycles, mut welded), (pole_tets, pole_mesh)) = rayon::join(
-            || {
-                let cycles = medial_surface::select_faces(points, &del, &vor, &criteria);
-                let welded = medial_surface::faces_to_mesh(&del, &vor, &cycles);
-                (cycles, welded)
-            },
-            || {
-                let pole_tets = poles::inner_poles(points.len(), &del, &vor);
-                let mesh = poles::pole_mesh(points, (surface_triangles, surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at);
-                (pole_tets, mesh)
-            },
+    // The Delaunay graph comes out of the selection's pass over the cells; the walk on it
+    // measures radii from then on.
+    let graph = std::cell::OnceCell::new();
+    // The pole mesh needs only the Voronoi vertices and the poles: it is built beside the
+    // subcomplex's mesh; the poles of uncovered samples, which need its vertices, beside the sort
+    // of its edges.
+    let (nearest, (poles, fallbacks), raw) = stage(progress, &mut stats, "poles and medial surface", || {
+        let selection = medial_surface::select_faces(points, &del, &vor, &criteria);
+        let nearest = distance::DelaunayWalk::new(points, graph.get_or_init(|| selection.graph));
+        // Radius of a moved centre: the distance to the nearest sample, the empty-ball radius
+        // that the Voronoi vertices have by construction (Delaunay emptiness), so no sample is
+        // ever inside a re-measured ball; found exactly by a Delaunay walk from the ball's
+        // touching samples (see [`distance::DelaunayWalk`]).
+        let radius_at = |c: glam::DVec3, touching: &[u32]| nearest.distance(c, touching);
+        let pole_tets = selection.poles;
+        let (mut welded, pole_mesh) = rayon::join(
+            || medial_surface::faces_to_mesh(&del, &vor, &selection.cycles),
+            || poles::pole_mesh(points, (surface_triangles, surface_edges), &neighbours, &del, &vor, &pole_tets, &radius_at),
         );
         let ((edges, counts), uncovered) = rayon::join(
             || welded.face_edges(),
@@ -212,13 +216,14 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         let (poles, fallbacks) = pole_mesh.ok_or(MedialError::NoInnerPole)?;
         (welded.mesh.edges, welded.face_counts) = (edges, counts);
         let filled = uncovered.map_or(0, |u| coverage::add_uncovered_poles(&mut welded, &vor, &u));
-        Ok::<_, MedialError>(((poles, fallbacks), (cycles.len(), filled, welded)))
+        Ok::<_, MedialError>((nearest, (poles, fallbacks), (selection.cycles.len(), filled, welded)))
     })?;
     stats.pole_fallbacks = fallbacks;
     stats.voronoi_faces = raw.0;
     stats.pole_filled_samples = raw.1;
     let medial = stage(progress, &mut stats, "post-processing", || {
         let touching = raw.2.touching(&del);
+        let radius_at = |c: glam::DVec3, touching: &[u32]| nearest.distance(c, touching);
         postprocess::postprocess(&raw.2.mesh, &touching, &raw.2.face_counts, options.post_smooth_iterations, options.merge_fraction * mean_edge, &radius_at)
     });
     Ok(MedialResult { samples: smoothed.positions, poles, medial, stats })

@@ -24,7 +24,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
-use crate::graph::{split_rows_mut, Adjacency};
+use crate::graph::{push_cell_neighbours, split_rows_mut, Adjacency};
 use crate::types::{fan_edges_and_face_counts, MedialMesh};
 use crate::voronoi::{VertexClass, Voronoi};
 
@@ -109,61 +109,84 @@ fn dual_face(
     None
 }
 
-/// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by their
-/// smallest tetrahedron and then by the edge's index in it. One parallel pass over the
-/// Delaunay edges `(a, b)`, `a < b`, from the graph rows: the cheap length test first, then
-/// whether a tetrahedron of `a` that is not inside contains `b` (marked once per `a`), then the
-/// walk of [`dual_face`]; the selected faces are then put in order by a radix sort of unique keys.
-pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Adjacency {
+/// Samples per parallel chunk of [`select_faces`].
+const SWEEP_CHUNK: usize = 2048;
+
+/// What [`select_faces`]' one pass over the samples' cells gives.
+#[derive(Debug, Clone, Default)]
+pub struct Selection {
+    /// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by their
+    /// smallest tetrahedron and then by the edge's index in it.
+    pub cycles: Adjacency,
+    /// The Delaunay graph: row `s`, the Delaunay neighbours of sample `s`, ascending (empty for
+    /// samples in no tetrahedron); [`Adjacency::cell_neighbours`] of the incidence.
+    pub graph: Adjacency,
+    /// Per sample, the tetrahedron of its inner pole ([`crate::poles::inner_pole`]).
+    pub poles: Vec<Option<u32>>,
+}
+
+/// The selected Voronoi faces, with the Delaunay graph and the inner poles, which read the same
+/// rows: one parallel pass over the samples `a` gathers each one's incident tetrahedra (index,
+/// vertices, inside) once, takes from them its graph row ([`push_cell_neighbours`]) and inner
+/// pole, marks the samples of its tetrahedra that are not inside, then tests the Delaunay edges
+/// `(a, b)`, `a < b`, of the row: the cheap length test first, then whether a tetrahedron of `a`
+/// that is not inside contains `b`, then the walk of [`dual_face`]. The selected faces are put in
+/// order by a radix sort of their unique keys.
+pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Selection {
     let cos_min = criteria.min_separation_angle.cos();
-    type Found = (Vec<(u64, u32, u32)>, Vec<u32>);
-    // Scratch per parallel part: the incident row of `a`, the walk's buffers, and per sample the
-    // last `a` whose edge to it has a tetrahedron that is not inside (such faces are not selected).
-    type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>, Vec<u32>);
-    let n = del.graph.len();
-    let parts: Vec<Found> = (0..n as u32)
-        .into_par_iter()
-        .with_min_len(1024)
-        .fold(
-            || ((Vec::new(), Vec::new(), Vec::new(), vec![u32::MAX; n]), Found::default()),
-            |((mut incident, mut around, mut cycle, mut outside_edge), (mut keys, mut flat)): (Scratch, Found), a| {
-                let pa = points[a as usize];
-                incident.clear();
-                for b in del.graph.neighbours(a as usize).iter().filter(|&&b| b > a) {
-                    if pa.distance(points[*b as usize]) < criteria.min_edge_length {
-                        continue;
-                    }
-                    if incident.is_empty() {
-                        let row = del.incident.neighbours(a as usize);
-                        incident.extend(row.iter().map(|&t| (t, del.tets[t as usize], vor.class[t as usize] == VertexClass::Inside)));
-                        for (_, tet, _) in incident.iter().filter(|i| !i.2) {
-                            for &v in tet {
-                                outside_edge[v as usize] = a;
-                            }
-                        }
-                    }
-                    if outside_edge[*b as usize] == a {
-                        continue;
-                    }
-                    cycle.clear();
-                    if let Some(key) = dual_face(&incident, vor, points, (a, *b), cos_min, &mut around, &mut cycle) {
-                        keys.push((key, flat.len() as u32, cycle.len() as u32));
-                        flat.extend_from_slice(&cycle);
-                    }
+    let n = del.incident.len();
+    /// Per chunk: graph row lengths and rows, poles, face keys `(key, start, len)` into the
+    /// concatenated cycles.
+    type Found = (Vec<usize>, Vec<u32>, Vec<Option<u32>>, Vec<(u64, u32, u32)>, Vec<u32>);
+    // Scratch per rayon job: the incident row of `a`, the walk's buffers, the graph rows' marker
+    // array, and per sample the last `a` whose edge to it has a tetrahedron that is not inside
+    // (such faces are not selected).
+    type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>, Vec<u32>, Vec<u32>);
+    let chunk = |(incident, around, cycle, seen, outside_edge): &mut Scratch, c: usize| {
+        let (mut lens, mut row_items, mut poles, mut keys, mut flat) = Found::default();
+        for a in c * SWEEP_CHUNK..(c * SWEEP_CHUNK + SWEEP_CHUNK).min(n) {
+            incident.clear();
+            let row = del.incident.neighbours(a);
+            incident.extend(row.iter().map(|&t| (t, del.tets[t as usize], vor.class[t as usize] == VertexClass::Inside)));
+            let start = row_items.len();
+            push_cell_neighbours(a, incident.iter().map(|i| &i.1), seen, &mut row_items);
+            lens.push(row_items.len() - start);
+            poles.push(crate::poles::inner_pole(row.iter().copied(), vor));
+            for (_, tet, _) in incident.iter().filter(|i| !i.2) {
+                for &v in tet {
+                    outside_edge[v as usize] = a as u32;
                 }
-                ((incident, around, cycle, outside_edge), (keys, flat))
-            },
-        )
-        .map(|(_, found)| found)
+            }
+            let pa = points[a];
+            for &b in row_items[start..].iter().filter(|&&b| b as usize > a) {
+                if pa.distance(points[b as usize]) < criteria.min_edge_length || outside_edge[b as usize] == a as u32 {
+                    continue;
+                }
+                cycle.clear();
+                if let Some(key) = dual_face(incident, vor, points, (a as u32, b), cos_min, around, cycle) {
+                    keys.push((key, flat.len() as u32, cycle.len() as u32));
+                    flat.extend_from_slice(cycle);
+                }
+            }
+        }
+        (lens, row_items, poles, keys, flat)
+    };
+    let parts: Vec<Found> = (0..n.div_ceil(SWEEP_CHUNK))
+        .into_par_iter()
+        .map_init(|| (Vec::new(), Vec::new(), Vec::new(), vec![u32::MAX; n], vec![u32::MAX; n]), chunk)
         .collect();
     let found: Vec<(u64, usize, u32, u32)> = parts
         .par_iter()
         .enumerate()
-        .flat_map_iter(|(p, (keys, _))| keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
+        .flat_map_iter(|(p, part)| part.3.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
     let order = crate::graph::par_radix_sort_by_key(&found, |o| o.0).1;
-    let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].1[start as usize..(start + len) as usize]).collect();
-    Adjacency::from_rows(&rows)
+    let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].4[start as usize..(start + len) as usize]).collect();
+    Selection {
+        cycles: Adjacency::from_rows(&rows),
+        graph: Adjacency::from_row_chunks(parts.iter().map(|p| (p.0.as_slice(), p.1.as_slice()))),
+        poles: parts.iter().flat_map(|p| p.2.iter().copied()).collect(),
+    }
 }
 
 /// The welded medial surface with what later stages need to know about it.
@@ -247,5 +270,56 @@ pub fn faces_to_mesh(del: &Delaunay, vor: &Voronoi, cycles: &Adjacency) -> Subco
         tets: used,
         face_counts: Vec::new(),
         fans: fan_offsets,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn selection_gives_the_delaunay_graph_and_the_inner_poles() {
+        let mut rng = medialcad_mesh::geometry::SplitMix64::new(5);
+        // More samples than one chunk of the pass, so that rows of several chunks are joined.
+        let pts: Vec<DVec3> = (0..3 * SWEEP_CHUNK).map(|_| DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64())).collect();
+        let del = crate::delaunay::delaunay(&pts).expect("delaunay");
+        // Voronoi vertices classified by a rule: inside when the centre is within 0.4 of the cube's centre.
+        let (centres, radii): (Vec<DVec3>, Vec<f64>) = del
+            .tets
+            .iter()
+            .map(|t| {
+                let p = t.map(|i| pts[i as usize]);
+                let c = crate::voronoi::circumcentre(p).map_or(p[0], |(c, _)| c);
+                (c, c.distance(p[0]))
+            })
+            .unzip();
+        let class = centres.iter().map(|c| if c.distance(DVec3::splat(0.5)) < 0.4 { VertexClass::Inside } else { VertexClass::Outside }).collect();
+        let vor = Voronoi { centres, radii, class };
+        let criteria = FaceCriteria { min_edge_length: 0.0, min_separation_angle: 0.0 };
+        let selection = select_faces(&pts, &del, &vor, &criteria);
+        let mut tets_of = vec![Vec::new(); pts.len()];
+        for (t, tet) in del.tets.iter().enumerate() {
+            for &v in tet {
+                tets_of[v as usize].push(t as u32);
+            }
+        }
+        for (s, tets) in (0..pts.len() as u32).zip(&tets_of) {
+            let mut graph: Vec<u32> = tets.iter().flat_map(|&t| del.tets[t as usize]).filter(|&v| v != s).collect();
+            graph.sort_unstable();
+            graph.dedup();
+            assert_eq!(selection.graph.neighbours(s as usize), graph.as_slice(), "graph row {s}");
+            // The farthest inside vertex of the cell; among equal radii the lowest tetrahedron.
+            let inside = tets.iter().copied().filter(|&t| vor.class[t as usize] == VertexClass::Inside);
+            let pole = inside.clone().map(|t| vor.radii[t as usize]).reduce(f64::max).and_then(|r| inside.clone().find(|&t| vor.radii[t as usize] == r));
+            assert_eq!(selection.poles[s as usize], pole, "pole of {s}");
+        }
+        // Every selected face is a closed cycle of inside tetrahedra around one Delaunay edge.
+        assert!(!selection.cycles.is_empty());
+        for f in 0..selection.cycles.len() {
+            let cycle = selection.cycles.neighbours(f);
+            assert!(cycle.len() >= 3 && cycle.iter().all(|&t| vor.class[t as usize] == VertexClass::Inside));
+            let shared: Vec<u32> = del.tets[cycle[0] as usize].into_iter().filter(|v| cycle.iter().all(|&t| del.tets[t as usize].contains(v))).collect();
+            assert_eq!(shared.len(), 2, "face {f} is dual to one edge");
+        }
     }
 }

@@ -15,23 +15,17 @@ use crate::graph::Adjacency;
 use crate::types::MedialMesh;
 use crate::voronoi::{VertexClass, Voronoi};
 
-/// Per sample, the tetrahedron whose circumcentre is its inner pole: the farthest Voronoi vertex
-/// of its cell classified inside ([`VertexClass::Inside`] already requires the centre to be
-/// behind the outward normals of its samples, so the power crust's side test is implied);
-/// `None` when the cell has no inside vertex. Ties go to the lower tetrahedron index.
-pub fn inner_poles(n_points: usize, del: &Delaunay, vor: &Voronoi) -> Vec<Option<u32>> {
-    (0..n_points)
-        .into_par_iter()
-        .map(|s| {
-            del.incident
-                .neighbours(s)
-                .iter()
-                .filter(|&&t| vor.class[t as usize] == VertexClass::Inside)
-                .map(|&t| (vor.radii[t as usize], t))
-                .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
-                .map(|(_, t)| t)
-        })
-        .collect()
+/// The tetrahedron whose circumcentre is the inner pole of a sample whose cell has the Voronoi
+/// vertices `cell` (its incident tetrahedra): the farthest one classified inside
+/// ([`VertexClass::Inside`] already requires the centre to be behind the outward normals of its
+/// samples, so the power crust's side test is implied); `None` when none is inside. Ties go to
+/// the lower tetrahedron index. [`crate::medial_surface::select_faces`] finds it for every sample
+/// in its pass over the cells.
+pub fn inner_pole(cell: impl Iterator<Item = u32>, vor: &Voronoi) -> Option<u32> {
+    cell.filter(|&t| vor.class[t as usize] == VertexClass::Inside)
+        .map(|t| (vor.radii[t as usize], t))
+        .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+        .map(|(_, t)| t)
 }
 
 /// The raw pole mesh: vertex i is the inner pole of sample i, faces and edges are those of the

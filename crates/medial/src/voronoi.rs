@@ -20,7 +20,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::delaunay::Delaunay;
-use crate::distance::DelaunayWalk;
+use crate::distance::SampleDistance;
 use crate::inside::RayCrossings;
 
 /// Normalized volume `|det(b, c, d)| / (|b| |c| |d|)` (edge vectors from one corner; the inverse
@@ -68,12 +68,13 @@ pub fn circumcentre(p: [DVec3; 4]) -> Option<(DVec3, f64)> {
 
 /// Circumcentres, radii and inside classification of all tetrahedra, in parallel and in order.
 /// `normals` are the outward unit vertex normals of the samples, `nearest` answers distances to
-/// the samples (for the emptiness check), `surface` is the sampled surface (for mixed votes).
+/// the samples (for the emptiness check; a k-d tree over all samples, so it needs no Delaunay
+/// graph and can be built while TetGen runs), `surface` is the sampled surface (for mixed votes).
 pub fn voronoi_vertices(
     points: &[DVec3],
     normals: &[DVec3],
     del: &Delaunay,
-    nearest: &DelaunayWalk,
+    nearest: &SampleDistance,
     surface: &RayCrossings,
 ) -> Voronoi {
     let Some((lo, hi)) = medialcad_mesh::types::bbox_of(points) else {
@@ -98,7 +99,7 @@ pub fn voronoi_vertices(
                 return (c, (r, VertexClass::Outside));
             }
             if rel < SLIVER {
-                let nearest = nearest.distance(c, tet);
+                let nearest = nearest.distance(c);
                 let spread = p.iter().map(|q| (c.distance(*q) - r).abs()).fold(0.0, f64::max);
                 if nearest < r * (1.0 - EMPTY_TOL) || spread > r * EMPTY_TOL {
                     return (c, (r, VertexClass::Degenerate));
