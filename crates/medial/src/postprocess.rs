@@ -11,8 +11,8 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::graph::{bucket_sort, counting_sort, umbrella_smooth, Adjacency};
-use crate::types::{add_isolated_edges, MedialMesh};
+use crate::graph::{counting_sort, split_rows_mut, umbrella_smooth, Adjacency};
+use crate::types::{sorted_unique_edges, MedialMesh};
 
 /// Cosine of the smallest angle (120 degrees, a 60-degree turn) between the two feature edges at
 /// a vertex that is still smoothed along its feature curve.
@@ -58,40 +58,43 @@ fn smoothing_neighbours(mesh: &MedialMesh, counts: &[u32]) -> Adjacency {
 /// takes every unmerged vertex within `distance` of it, so a cluster spans at most twice the
 /// distance (transitive merging would collapse whole densely sampled curves). Clusters are
 /// numbered by their seed, ascending. The neighbourhoods come from a parallel cell sort
-/// ([`crate::near`]); only the greedy pass is sequential. Returns (cluster of vertex,
-/// count, whether the vertex's cluster has other members).
-fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, usize, Vec<bool>) {
+/// ([`crate::near`]); only the greedy pass is sequential. Returns the cluster of each vertex,
+/// whether the vertex's cluster has other members, and the members of each cluster (row `c`,
+/// ascending: the seed, then the vertices it took).
+fn merge_clusters(centres: &[DVec3], distance: f64) -> (Vec<u32>, Vec<bool>, Adjacency) {
     let n = centres.len();
     if distance <= 0.0 || n < 2 {
-        return ((0..n as u32).collect(), n, vec![false; n]);
+        return ((0..n as u32).collect(), vec![false; n], Adjacency::from_parts((0..=n).collect(), (0..n as u32).collect()));
     }
     // Per vertex, its neighbours with a larger index (the only ones the greedy pass can take).
     let near = crate::near::pairs_within(centres, distance);
     let mut cluster = vec![u32::MAX; n];
     let mut merged = vec![false; n];
-    let mut count = 0u32;
+    let (mut offsets, mut members) = (vec![0], Vec::with_capacity(n));
     for i in 0..n {
         if cluster[i] != u32::MAX {
             continue;
         }
+        let count = offsets.len() as u32 - 1;
         cluster[i] = count;
+        members.push(i as u32);
         for &j in near.neighbours(i) {
             if cluster[j as usize] == u32::MAX {
                 cluster[j as usize] = count;
+                members.push(j);
                 merged[i] = true;
                 merged[j as usize] = true;
             }
         }
-        count += 1;
+        offsets.push(members.len());
     }
-    (cluster, count as usize, merged)
+    (cluster, merged, Adjacency::from_parts(offsets, members))
 }
 
-/// Per cluster, the sorted union of the touching samples (rows of `touching`, sorted and
-/// unique) of its vertices; a cluster of one vertex copies its row.
-fn merge_touching(touching: &Adjacency, cluster: &[u32], count: usize) -> Vec<Vec<u32>> {
-    let members = Adjacency::from_cells(count, &cluster.iter().map(|&c| [c]).collect::<Vec<_>>());
-    (0..count)
+/// Per cluster (row of `members`), the sorted union of the touching samples (rows of `touching`,
+/// sorted and unique) of its vertices; a cluster of one vertex copies its row.
+fn merge_touching(touching: &Adjacency, members: &Adjacency) -> Vec<Vec<u32>> {
+    (0..members.len())
         .into_par_iter()
         .with_min_len(256)
         .map(|c| match members.neighbours(c) {
@@ -109,48 +112,91 @@ fn merge_touching(touching: &Adjacency, cluster: &[u32], count: usize) -> Vec<Ve
 /// Faces (distinct vertex triples) renumbered by `cluster`, without degenerate faces and without
 /// repeats of a vertex triple (the first occurrence is kept, in input order). Only faces with a
 /// `merged` vertex (one whose cluster has other members) can become degenerate or repeat another
-/// face, so only they are sorted.
+/// face, so only they are sorted: by their two smallest vertices packed into one key (a stable
+/// [`crate::graph::par_radix_sort_by_key`], so equal keys stay in face order), a repeat being a
+/// face whose third vertex an earlier face of its run of equal keys has.
 fn remap_faces(faces: &[[u32; 3]], cluster: &[u32], merged: &[bool]) -> Vec<[u32; 3]> {
-    let mapped: Vec<[u32; 3]> = faces.par_iter().map(|f| f.map(|v| cluster[v as usize])).collect();
-    let touched = |i: usize| faces[i].iter().any(|&v| merged[v as usize]);
-    let keys: Vec<(u32, ([u32; 2], u32))> = mapped
+    let map = |f: &[u32; 3]| f.map(|v| cluster[v as usize]);
+    let touched = |f: &[u32; 3]| f.iter().any(|&v| merged[v as usize]);
+    let degenerate = |f: &[u32; 3]| f[0] == f[1] || f[1] == f[2] || f[2] == f[0];
+    let shift = cluster.par_iter().map(|&c| u32::BITS - c.leading_zeros()).max().unwrap_or(0);
+    // Touched faces: (packed two smallest vertices, third, face), or (`last`, above every packed
+    // pair, _, face) when degenerate.
+    let last = 1u64 << (2 * shift);
+    let keys: Vec<(u64, u32, u32)> = faces
         .par_iter()
         .enumerate()
-        .filter(|&(i, f)| touched(i) && f[0] != f[1] && f[1] != f[2] && f[2] != f[0])
+        .filter(|(_, f)| touched(f))
         .map(|(i, f)| {
-            let mut key = *f;
+            let mut key = map(f);
+            if degenerate(&key) {
+                return (last, 0, i as u32);
+            }
             key.sort_unstable();
-            (key[0], ([key[1], key[2]], i as u32))
+            ((u64::from(key[0]) << shift) | u64::from(key[1]), key[2], i as u32)
         })
         .collect();
-    let n = cluster.iter().map(|&c| c as usize + 1).max().unwrap_or(0);
-    let (offsets, sorted) = bucket_sort(n, &keys);
-    // A sorted key equal to the one before it in its row is a repeat (few: found in parallel,
-    // dropped in one pass).
-    let repeats: Vec<u32> = (0..n)
-        .into_par_iter()
-        .with_min_len(1024)
-        .flat_map_iter(|a| sorted[offsets[a]..offsets[a + 1]].windows(2).filter(|w| w[0].0 == w[1].0).map(|w| w[1].1))
+    let (buckets, sorted) = crate::graph::par_radix_sort_by_key(&keys, |k| k.0);
+    // Degenerate faces (the run of `last`) and repeats (few: found in parallel, dropped in one pass).
+    let dropped: Vec<u32> = buckets
+        .par_windows(2)
+        .flat_map_iter(|b| {
+            sorted[b[0]..b[1]].chunk_by(|x, y| x.0 == y.0).flat_map(|run| {
+                run.iter().enumerate().filter(move |&(j, k)| k.0 == last || run[..j].iter().any(|e| e.1 == k.1)).map(|(_, k)| k.2)
+            })
+        })
         .collect();
-    let mut keep: Vec<bool> = mapped.par_iter().enumerate().map(|(i, f)| !touched(i) || (f[0] != f[1] && f[1] != f[2] && f[2] != f[0])).collect();
-    for i in repeats {
+    let mut keep = vec![true; faces.len()];
+    for i in dropped {
         keep[i as usize] = false;
     }
-    mapped.into_par_iter().zip(keep).filter_map(|(f, k)| k.then_some(f)).collect()
+    faces.par_iter().zip(keep).filter_map(|(f, k)| k.then(|| map(f))).collect()
 }
+
+/// Old edges per piece of the parallel merge of [`remap_edges`].
+const REMAP_PIECE: usize = 65536;
 
 /// The sorted unique `edges` renumbered by `cluster`, sorted and unique, without self-loops.
 /// Edges without a `merged` vertex keep their order (clusters are numbered by their seeds,
-/// ascending, and an unmerged vertex seeds its own), so only the others are sorted and then
-/// merged in ([`add_isolated_edges`]; the two sets are disjoint).
+/// ascending, and an unmerged vertex seeds its own) and map to distinct edges between unmerged
+/// clusters, so only the others are sorted ([`sorted_unique_edges`]); the two disjoint sorted
+/// lists are merged in parallel pieces of the old edges, each with the sorted edges that come
+/// before the next piece's first kept edge, straight into their place in the result.
 fn remap_edges(edges: &[[u32; 2]], cluster: &[u32], merged: &[bool]) -> Vec<[u32; 2]> {
-    let touched = |e: &&[u32; 2]| e.iter().any(|&v| merged[v as usize]);
+    let touched = |e: &[u32; 2]| e.iter().any(|&v| merged[v as usize]);
     let map = |e: &[u32; 2]| e.map(|v| cluster[v as usize]);
-    let mut kept: Vec<[u32; 2]> = edges.par_iter().filter(|e| !touched(e)).map(map).collect();
-    let moved: Vec<[u32; 2]> = edges.par_iter().filter(touched).map(map).collect();
-    let mut counts = vec![0; kept.len()];
-    add_isolated_edges(&mut kept, &mut counts, &moved);
-    kept
+    let moved = sorted_unique_edges(edges.par_iter().filter(|e| touched(e)).map(map));
+    let pieces: Vec<&[[u32; 2]]> = edges.chunks(REMAP_PIECE).collect();
+    // Per piece: its kept edges' number and first one (renumbered).
+    let kept: Vec<(usize, Option<[u32; 2]>)> =
+        pieces.par_iter().map(|piece| (piece.iter().filter(|e| !touched(e)).count(), piece.iter().find(|e| !touched(e)).map(map))).collect();
+    // cuts[p]: where piece p's share of the moved edges starts (before the first kept edge at or
+    // after piece p; the last piece takes the rest).
+    let mut cuts = vec![moved.len(); pieces.len() + 1];
+    let mut next = None;
+    for p in (1..pieces.len()).rev() {
+        next = kept[p].1.or(next);
+        cuts[p] = next.map_or(moved.len(), |first| moved.partition_point(|e| *e < first));
+    }
+    cuts[0] = 0;
+    let mut offsets = vec![0];
+    for p in 0..pieces.len() {
+        offsets.push(offsets[p] + kept[p].0 + cuts[p + 1] - cuts[p]);
+    }
+    let mut out = vec![[0u32; 2]; offsets[pieces.len()]];
+    split_rows_mut(&mut out, &offsets).into_par_iter().zip(pieces).enumerate().for_each(|(p, (out, piece))| {
+        let mut kept = piece.iter().filter(|e| !touched(e)).map(map).peekable();
+        let mut moved = moved[cuts[p]..cuts[p + 1]].iter().copied().peekable();
+        for e in out.iter_mut() {
+            *e = match (kept.peek(), moved.peek()) {
+                (Some(k), Some(m)) if m < k => moved.next(),
+                (Some(_), _) => kept.next(),
+                _ => moved.next(),
+            }
+            .unwrap_or_default();
+        }
+    });
+    out
 }
 
 /// Smooths `mesh` (faces: distinct, non-degenerate vertex triples, as those of a Voronoi
@@ -172,18 +218,20 @@ pub fn postprocess(
 ) -> MedialMesh {
     let mut smoothed = mesh.centres.clone();
     umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
-    let (cluster, count, merged) = merge_clusters(&smoothed, merge_distance);
+    let (cluster, merged, members) = merge_clusters(&smoothed, merge_distance);
     // Vertices (centroids, touching unions, radii) and connectivity are independent.
     let ((centres, touching, radii), (faces, edges)) = rayon::join(
         || {
-            let mut sum = vec![DVec3::ZERO; count];
-            let mut size = vec![0usize; count];
-            for (i, &c) in cluster.iter().enumerate() {
-                sum[c as usize] += smoothed[i];
-                size[c as usize] += 1;
-            }
-            let centres: Vec<DVec3> = sum.iter().zip(&size).map(|(s, &k)| *s / k as f64).collect();
-            let touching = merge_touching(touching, &cluster, count);
+            // Each centroid sums its members in ascending order.
+            let centres: Vec<DVec3> = (0..members.len())
+                .into_par_iter()
+                .with_min_len(1024)
+                .map(|c| {
+                    let rows = members.neighbours(c);
+                    rows.iter().fold(DVec3::ZERO, |s, &i| s + smoothed[i as usize]) / rows.len() as f64
+                })
+                .collect();
+            let touching = merge_touching(touching, &members);
             let radii: Vec<f64> = centres.par_iter().zip(&touching).with_min_len(256).map(|(&c, t)| radius_at(c, t)).collect();
             (centres, touching, radii)
         },
@@ -249,5 +297,37 @@ mod tests {
         assert!(out.faces.iter().all(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2]));
         assert_eq!(out.touching[0], vec![0, 4]);
         assert!(out.edges.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn remapped_connectivity_matches_brute_force() {
+        // A 190 x 190 grid (more edges than one merge piece) with every 7th vertex moved next to
+        // its right-hand neighbour, so that merged clusters are spread over all pieces.
+        let mut m = grid(190, 1.0);
+        for v in (0..m.centres.len()).step_by(7).filter(|v| v % 190 != 189) {
+            m.centres[v] = m.centres[v + 1] - DVec3::new(0.05, 0.0, 0.0);
+        }
+        let (cluster, merged, _) = merge_clusters(&m.centres, 0.2);
+        assert!(merged.iter().filter(|&&b| b).count() > 1000);
+        let map = |v: &u32| cluster[*v as usize];
+        let mut edges: Vec<[u32; 2]> = m.edges.iter().map(|e| [map(&e[0]), map(&e[1])]).filter(|e| e[0] != e[1]).map(|e| [e[0].min(e[1]), e[0].max(e[1])]).collect();
+        edges.sort_unstable();
+        edges.dedup();
+        assert!(m.edges.len() > REMAP_PIECE);
+        assert_eq!(remap_edges(&m.edges, &cluster, &merged), edges);
+        let mut seen = std::collections::HashSet::new();
+        let faces: Vec<[u32; 3]> = m
+            .faces
+            .iter()
+            .map(|f| f.map(|v| map(&v)))
+            .filter(|f| f[0] != f[1] && f[1] != f[2] && f[2] != f[0])
+            .filter(|f| {
+                let mut key = *f;
+                key.sort_unstable();
+                seen.insert(key)
+            })
+            .collect();
+        assert!(faces.len() < m.faces.len());
+        assert_eq!(remap_faces(&m.faces, &cluster, &merged), faces);
     }
 }

@@ -144,11 +144,7 @@ const MERGE_PIECE: usize = 65536;
 /// and written straight into its place in the result (found by counting, per piece, the extra
 /// edges already present, in one merge-like pass).
 pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extra: &[[u32; 2]]) {
-    let extra: Vec<[u32; 2]> = extra.par_iter().filter(|e| e[0] != e[1]).map(|&[a, b]| [a.min(b), a.max(b)]).collect();
-    // Sorted by (smaller, larger end) packed into one key ([`crate::graph::par_radix_sort_by_key`]).
-    let shift = extra.par_iter().map(|e| u32::BITS - e[1].leading_zeros()).max().unwrap_or(0);
-    let mut extra = crate::graph::par_radix_sort_by_key(&extra, |e| (u64::from(e[0]) << shift) | u64::from(e[1])).1;
-    extra.dedup();
+    let extra = sorted_unique_edges(extra.par_iter().copied());
     if extra.is_empty() {
         return;
     }
@@ -178,6 +174,16 @@ pub fn add_isolated_edges(edges: &mut Vec<[u32; 2]>, counts: &mut Vec<u32>, extr
         },
     );
     (*edges, *counts) = (merged, merged_counts);
+}
+
+/// The `edges` as `[smaller, larger]`, without self-loops, sorted and unique: a parallel radix sort
+/// of the two ends packed into one key ([`crate::graph::par_radix_sort_by_key`]).
+pub(crate) fn sorted_unique_edges(edges: impl ParallelIterator<Item = [u32; 2]>) -> Vec<[u32; 2]> {
+    let edges: Vec<[u32; 2]> = edges.filter(|e| e[0] != e[1]).map(|[a, b]| [a.min(b), a.max(b)]).collect();
+    let shift = edges.par_iter().map(|e| u32::BITS - e[1].leading_zeros()).max().unwrap_or(0);
+    let mut edges = crate::graph::par_radix_sort_by_key(&edges, |e| (u64::from(e[0]) << shift) | u64::from(e[1])).1;
+    edges.dedup();
+    edges
 }
 
 /// The number of edges in both sorted unique lists, by one merge-like pass over them.
