@@ -167,33 +167,34 @@ pub(crate) fn push_cell_neighbours<'a, const K: usize>(v: usize, cells: impl Ite
     out[start..].sort_unstable();
 }
 
-/// `iterations` Jacobi umbrella steps `p += factor * (mean of neighbours - p)` for each factor of
-/// `factors` in turn (`[1.0]`: the uniform Laplacian of paper section 3.2; `[0.5, -0.53]`:
-/// Taubin 1995). Vertices without neighbours stay put; neighbours are summed in ascending order,
-/// so the result is deterministic and independent of the thread count.
-pub fn umbrella_smooth(positions: &mut [DVec3], adjacency: &Adjacency, iterations: usize, factors: &[f64]) {
-    let mut buffer = positions.to_vec();
-    // The steps alternate between the two arrays instead of copying back after each.
-    let mut in_buffer = false;
-    for _ in 0..iterations {
-        for &factor in factors {
-            let (src, dst): (&[DVec3], &mut [DVec3]) = if in_buffer { (&buffer, positions) } else { (positions, &mut buffer) };
-            dst.par_iter_mut().enumerate().with_min_len(1024).for_each(|(v, out)| {
-                let p = src[v];
-                let nb = adjacency.neighbours(v);
-                *out = if nb.is_empty() {
-                    p
-                } else {
-                    let sum = nb.iter().fold(DVec3::ZERO, |s, &n| s + src[n as usize]);
-                    p + factor * (sum / nb.len() as f64 - p)
-                };
-            });
-            in_buffer = !in_buffer;
+/// `positions` after `iterations` Jacobi umbrella steps `p += factor * (mean of neighbours - p)`
+/// for each factor of `factors` in turn (`[1.0]`: the uniform Laplacian of paper section 3.2;
+/// `[0.5, -0.53]`: Taubin 1995). Vertices without neighbours stay put; neighbours are summed in
+/// ascending order, so the result is deterministic and independent of the thread count. The
+/// first two steps are collected in parallel into the two arrays the later steps alternate
+/// between, so the input is never copied and the result is never copied back.
+pub fn umbrella_smoothed(positions: &[DVec3], adjacency: &Adjacency, iterations: usize, factors: &[f64]) -> Vec<DVec3> {
+    let step = |src: &[DVec3], v: usize, factor: f64| {
+        let p = src[v];
+        let nb = adjacency.neighbours(v);
+        if nb.is_empty() {
+            p
+        } else {
+            let sum = nb.iter().fold(DVec3::ZERO, |s, &n| s + src[n as usize]);
+            p + factor * (sum / nb.len() as f64 - p)
         }
+    };
+    let collect = |src: &[DVec3], factor: f64| -> Vec<DVec3> { (0..src.len()).into_par_iter().with_min_len(1024).map(|v| step(src, v, factor)).collect() };
+    let mut steps = (0..iterations).flat_map(|_| factors.iter().copied());
+    let Some(first) = steps.next() else { return positions.to_vec() };
+    let mut older = collect(positions, first);
+    let Some(second) = steps.next() else { return older };
+    let mut newer = collect(&older, second);
+    for factor in steps {
+        older.par_iter_mut().enumerate().with_min_len(1024).for_each(|(v, out)| *out = step(&newer, v, factor));
+        std::mem::swap(&mut older, &mut newer);
     }
-    if in_buffer {
-        positions.copy_from_slice(&buffer);
-    }
+    newer
 }
 
 /// Stable counting sort (Knuth, TAOCP vol. 3, 5.2, algorithm D) of the `M` `(bucket, key)`
@@ -405,10 +406,12 @@ mod tests {
         let tris = [[0, 1, 2], [0, 2, 3], [3, 2, 4], [1, 4, 2]];
         let p0: Vec<DVec3> = (0..5).map(|i| DVec3::new(i as f64, (i * i) as f64, (i % 2) as f64)).collect();
         let lists = medialcad_mesh::topology::vertex_neighbours(5, &tris);
-        let (mut a, mut b) = (p0.clone(), p0);
-        medialcad_mesh::smooth::laplacian_smooth(&mut a, &lists, 3, None);
-        umbrella_smooth(&mut b, &Adjacency::from_triangles(5, &tris), 3, &[1.0]);
-        assert_eq!(a, b);
+        // No step, one step in each of the two arrays, then steps alternating between them.
+        for iterations in 0..5 {
+            let mut a = p0.clone();
+            medialcad_mesh::smooth::laplacian_smooth(&mut a, &lists, iterations, None);
+            assert_eq!(a, umbrella_smoothed(&p0, &Adjacency::from_triangles(5, &tris), iterations, &[1.0]));
+        }
     }
 
     #[test]

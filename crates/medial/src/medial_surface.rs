@@ -180,13 +180,21 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
         .enumerate()
         .flat_map_iter(|(p, part)| part.3.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
-    let order = crate::graph::par_radix_sort_by_key(&found, |o| o.0).1;
-    let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].4[start as usize..(start + len) as usize]).collect();
-    Selection {
-        cycles: Adjacency::from_rows(&rows),
-        graph: Adjacency::from_row_chunks(parts.iter().map(|p| (p.0.as_slice(), p.1.as_slice()))),
-        poles: parts.iter().flat_map(|p| p.2.iter().copied()).collect(),
-    }
+    // The graph rows and poles are joined (sequential copies) beside the sort of the faces.
+    let (cycles, (graph, poles)) = rayon::join(
+        || {
+            let order = crate::graph::par_radix_sort_by_key(&found, |o| o.0).1;
+            let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].4[start as usize..(start + len) as usize]).collect();
+            Adjacency::from_rows(&rows)
+        },
+        || {
+            rayon::join(
+                || Adjacency::from_row_chunks(parts.iter().map(|p| (p.0.as_slice(), p.1.as_slice()))),
+                || parts.iter().flat_map(|p| p.2.iter().copied()).collect(),
+            )
+        },
+    );
+    Selection { cycles, graph, poles }
 }
 
 /// The welded medial surface with what later stages need to know about it.

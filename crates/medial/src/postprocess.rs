@@ -11,7 +11,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::graph::{counting_sort, split_rows_mut, umbrella_smooth, Adjacency};
+use crate::graph::{counting_sort, split_rows_mut, umbrella_smoothed, Adjacency};
 use crate::types::{sorted_unique_edges, MedialMesh};
 
 /// Cosine of the smallest angle (120 degrees, a 60-degree turn) between the two feature edges at
@@ -216,8 +216,7 @@ pub fn postprocess(
     merge_distance: f64,
     radius_at: &(dyn Fn(DVec3, &[u32]) -> f64 + Sync),
 ) -> MedialMesh {
-    let mut smoothed = mesh.centres.clone();
-    umbrella_smooth(&mut smoothed, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
+    let smoothed = umbrella_smoothed(&mesh.centres, &smoothing_neighbours(mesh, face_counts), iterations, &[1.0]);
     let (cluster, merged, members) = merge_clusters(&smoothed, merge_distance);
     // Vertices (centroids, touching unions, radii) and connectivity are independent.
     let ((centres, touching, radii), (faces, edges)) = rayon::join(

@@ -13,7 +13,7 @@ use medialcad_mesh::smooth::Taubin;
 use medialcad_mesh::TriMesh;
 use rayon::prelude::*;
 
-use crate::graph::{umbrella_smooth, Adjacency};
+use crate::graph::{umbrella_smoothed, Adjacency};
 
 /// How the samples are smoothed before the MAT (paper section 3.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -26,16 +26,14 @@ pub enum PreSmoothing {
 
 /// Sample positions: `positions` (the surface vertices) after `iterations` of `method` smoothing
 /// over the surface's vertex `neighbours` (Taubin with the published lambda 0.5, mu -0.53), in
-/// parallel over a flat adjacency ([`crate::graph::umbrella_smooth`]).
+/// parallel over a flat adjacency ([`crate::graph::umbrella_smoothed`]).
 pub fn smooth_samples(positions: &[DVec3], neighbours: &Adjacency, iterations: usize, method: PreSmoothing) -> Vec<DVec3> {
-    let mut positions = positions.to_vec();
     let taubin = Taubin::default();
     let factors: &[f64] = match method {
         PreSmoothing::Laplacian => &[1.0],
         PreSmoothing::Taubin => &[taubin.lambda, taubin.mu],
     };
-    umbrella_smooth(&mut positions, neighbours, iterations, factors);
-    positions
+    umbrella_smoothed(positions, neighbours, iterations, factors)
 }
 
 /// Outward unit vertex normals weighted by triangle area. Unlike angle weighting
