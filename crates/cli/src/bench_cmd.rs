@@ -1,7 +1,7 @@
 //! `medialcad bench ...`: benchmarks that write CSV under `reports/` (never run in CI).
 //! `bench medial`: medians over repeated runs in one process, with ratios against a reference run
 //! (the bare TetGen Delaunay for the MAT: `delaunay::tetgen_tetrahedra`, the TetGen call alone,
-//! without the incidence and graph tables that the MAT's own Delaunay stage adds). `bench fe`: the
+//! without the incidence table that the MAT's own Delaunay stage adds). `bench fe`: the
 //! Tet10 cantilever at several sizes, each run in a child process (`bench fe-one`) so that its
 //! peak memory is its own.
 
