@@ -98,7 +98,7 @@ fn stats_and_worst(d: &[f64], points: &[DVec3]) -> (DistanceStats, DVec3) {
 
 /// Balls per radius bin whose signed distance starts the proposal points' search (the bound it
 /// gives prunes the rest; the result is the same exact minimum for any count, two gave the
-/// fastest searches on SimJEB 30 and 440: 2.4-2.6x faster than eight).
+/// fastest searches on SimJEB 30 and 440: 2-2.8x faster than eight).
 const NEAREST: usize = 2;
 /// Ratio of the largest to the smallest radius in one bin of [`BallIndex`].
 const BIN_RATIO: f64 = 1.5;

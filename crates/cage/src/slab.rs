@@ -12,7 +12,7 @@
 use std::collections::BTreeMap;
 
 use glam::DVec3;
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use medialcad_medial::distance::SampleDistance;
 use medialcad_medial::MedialMesh;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::union_find::UnionFind;
@@ -63,7 +63,7 @@ pub struct MidSurface {
     pub face_gap: f64,
     /// The slab's axis (the sheet's normal).
     pub normal: DVec3,
-    /// The thin material left out that no ball of the sheet covers.
+    /// The thin material left out farther than the median radius from the sheet's nodes.
     pub thin_flaps: Vec<ThinFlap>,
 }
 
@@ -255,19 +255,18 @@ fn slab_sheet(bvh: &TriangleBvh, lo: DVec3, hi: DVec3, axes: [usize; 3], h: f64,
 }
 
 /// The [`ThinFlap`]s among the `thin` rays left out of a grid of `nj` columns ((grid node,
-/// centre, material length), ascending by node): those farther than `reach` from every `kept`
-/// node centre, in groups connected across the grid's edges and diagonals, each ray standing for `cell_area`; the
-/// largest volume first.
-fn thin_flaps(thin: &[(usize, DVec3, f64)], kept: &[DVec3], nj: usize, reach: f64, cell_area: f64) -> Vec<ThinFlap> {
+/// centre, material length), ascending by node): those farther than `cover` from every `kept`
+/// node centre, in groups connected across the grid's edges and diagonals, each ray standing
+/// for `cell_area`; the largest volume first.
+fn thin_flaps(thin: &[(usize, DVec3, f64)], kept: &[DVec3], nj: usize, cover: f64, cell_area: f64) -> Vec<ThinFlap> {
     if kept.is_empty() {
         return Vec::new();
     }
-    let coords: Vec<[f64; 3]> = kept.iter().map(|c| c.to_array()).collect();
-    let tree: ImmutableKdTree<f64, 3> = ImmutableKdTree::new_from_slice(&coords);
+    let nearest = SampleDistance::new(kept);
     let far: Vec<(usize, DVec3, f64, f64)> = thin
         .iter()
-        .map(|&(g, c, m)| (g, c, m, tree.nearest_one::<SquaredEuclidean>(&c.to_array()).distance.sqrt()))
-        .filter(|&(.., d)| d > reach)
+        .map(|&(g, c, m)| (g, c, m, nearest.distance(c)))
+        .filter(|&(.., d)| d > cover)
         .collect();
     let index: BTreeMap<usize, u32> = far.iter().enumerate().map(|(k, f)| (f.0, k as u32)).collect();
     let mut sets = UnionFind::new(far.len());

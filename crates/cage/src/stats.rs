@@ -97,9 +97,10 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
     if let Some(largest) = cage.rim_moves.iter().map(|m| glam::DVec3::from_array(m.from).distance(glam::DVec3::from_array(m.to))).reduce(f64::max) {
         notes.push(format!("untangling the slab cage moved {} rim vertices off the outline (at most {largest:.3})", cage.rim_moves.len()));
     }
-    for f in &cage.thin_flaps {
+    if let Some(f) = cage.thin_flaps.first() {
+        let (count, total) = (cage.thin_flaps.len(), cage.thin_flaps.iter().map(|f| f.volume).sum::<f64>());
         notes.push(format!(
-            "the slab cage leaves out a flap of thin material (volume {:.2}, at most {:.2} thick, reaching {:.2} beyond the sheet, about [{:.2}, {:.2}, {:.2}]): the reconstruction drops it",
+            "the slab cage leaves out {count} flap(s) of thin material (volume {total:.2} in all; the largest {:.2}, at most {:.2} thick, reaching {:.2} beyond the sheet, about [{:.2}, {:.2}, {:.2}]): the reconstruction drops them",
             f.volume, f.max_thickness, f.reach, f.centre[0], f.centre[1], f.centre[2]
         ));
     }

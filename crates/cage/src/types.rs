@@ -27,8 +27,9 @@ pub struct Cage {
 
 /// Material of a slab that its mid-surface leaves out (rays with less material than
 /// [`crate::slab::SlabOptions::min_radius`]) lying farther than the sheet's median radius from
-/// every node the sheet keeps, so that no ball of the cage covers it: a flap of the proposal's
-/// isosurface skin, which the reconstruction drops.
+/// every node the sheet keeps, in the mid-plane: an estimate of what the cage's balls do not
+/// reach (it looks at the sheet's nodes, not at the coarse cage, and at the median radius, not
+/// each node's). A flap of the proposal's isosurface skin, which the reconstruction drops.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ThinFlap {
     /// Centroid of its rays, on the mid-plane.

@@ -172,7 +172,8 @@ pub(crate) fn push_cell_neighbours<'a, const K: usize>(v: usize, cells: impl Ite
 /// `[0.5, -0.53]`: Taubin 1995). Vertices without neighbours stay put; neighbours are summed in
 /// ascending order, so the result is deterministic and independent of the thread count. The
 /// first two steps are collected in parallel into the two arrays the later steps alternate
-/// between, so the input is never copied and the result is never copied back.
+/// between, so the result is never copied back (and the input is copied only when there is no
+/// step at all).
 pub fn umbrella_smoothed(positions: &[DVec3], adjacency: &Adjacency, iterations: usize, factors: &[f64]) -> Vec<DVec3> {
     let step = |src: &[DVec3], v: usize, factor: f64| {
         let p = src[v];

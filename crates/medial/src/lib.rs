@@ -191,7 +191,8 @@ pub fn medial_axis(surface: &TriMesh, options: &MedialOptions, progress: &dyn Pr
         min_separation_angle: options.min_separation_angle_deg.to_radians(),
     };
     // The Delaunay graph comes out of the selection's pass over the cells; the walk on it
-    // measures radii from then on.
+    // measures radii from then on. The cell owns the graph outside the stage closure that fills
+    // it, so the walk the closure returns can borrow it into the post-processing.
     let graph = std::cell::OnceCell::new();
     // The pole mesh needs only the Voronoi vertices and the poles: it is built beside the
     // subcomplex's mesh; the poles of uncovered samples, which need its vertices, beside the sort

@@ -122,6 +122,7 @@ fn remap_faces(faces: &[[u32; 3]], cluster: &[u32], merged: &[bool]) -> Vec<[u32
     let shift = cluster.par_iter().map(|&c| u32::BITS - c.leading_zeros()).max().unwrap_or(0);
     // Touched faces: (packed two smallest vertices, third, face), or (`last`, above every packed
     // pair, _, face) when degenerate.
+    debug_assert!(shift < 32, "cluster ids below 2^31 pack two to a u64 key");
     let last = 1u64 << (2 * shift);
     let keys: Vec<(u64, u32, u32)> = faces
         .par_iter()
@@ -193,7 +194,7 @@ fn remap_edges(edges: &[[u32; 2]], cluster: &[u32], merged: &[bool]) -> Vec<[u32
                 (Some(_), _) => kept.next(),
                 _ => moved.next(),
             }
-            .unwrap_or_default();
+            .expect("the piece's length counts both lists");
         }
     });
     out
