@@ -276,7 +276,7 @@ const RADIX_MIN: usize = 4096;
 /// Below this many items a bucket of [`par_radix_sort_by_key`] uses the comparison sort.
 const BUCKET_RADIX_MIN: usize = 256;
 /// Below this many items [`par_radix_sort_by_key`] sorts in one piece.
-const PAR_RADIX_MIN: usize = 1 << 17;
+pub(crate) const PAR_RADIX_MIN: usize = 1 << 17;
 
 /// Stable LSD radix sort (Knuth, TAOCP vol. 3, 5.2.5, radix sorting by least significant digit
 /// first) of `items` by the `u64` `key`: one pass counts all 11-bit digits, then one scatter

@@ -289,7 +289,9 @@ mod tests {
     fn selection_gives_the_delaunay_graph_and_the_inner_poles() {
         let mut rng = medialcad_mesh::geometry::SplitMix64::new(5);
         // More samples than one chunk of the pass, so that rows of several chunks are joined.
-        let pts: Vec<DVec3> = (0..3 * SWEEP_CHUNK).map(|_| DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64())).collect();
+        let mut pts: Vec<DVec3> = (0..3 * SWEEP_CHUNK).map(|_| DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64())).collect();
+        // A twin sample, which TetGen drops: its rows are empty and it has no pole.
+        pts.push(pts[7]);
         let del = crate::delaunay::delaunay(&pts).expect("delaunay");
         // Voronoi vertices classified by a rule: inside when the centre is within 0.4 of the cube's centre.
         let (centres, radii): (Vec<DVec3>, Vec<f64>) = del
@@ -321,6 +323,8 @@ mod tests {
             let pole = inside.clone().map(|t| vor.radii[t as usize]).reduce(f64::max).and_then(|r| inside.clone().find(|&t| vor.radii[t as usize] == r));
             assert_eq!(selection.poles[s as usize], pole, "pole of {s}");
         }
+        let empty = [7, pts.len() - 1].map(|s| selection.graph.neighbours(s).is_empty() && selection.poles[s].is_none());
+        assert!(empty[0] != empty[1], "exactly one twin is dropped: {empty:?}");
         // Every selected face is a closed cycle of inside tetrahedra around one Delaunay edge.
         assert!(!selection.cycles.is_empty());
         for f in 0..selection.cycles.len() {

@@ -301,10 +301,11 @@ mod tests {
 
     #[test]
     fn remapped_connectivity_matches_brute_force() {
-        // A 190 x 190 grid (more edges than one merge piece) with every 7th vertex moved next to
-        // its right-hand neighbour, so that merged clusters are spread over all pieces.
-        let mut m = grid(190, 1.0);
-        for v in (0..m.centres.len()).step_by(7).filter(|v| v % 190 != 189) {
+        // A 300 x 300 grid (more edges than one merge piece, more touched faces than the
+        // parallel radix sort's threshold) with every 3rd vertex moved next to its right-hand
+        // neighbour, so that merged clusters are spread over all pieces and buckets.
+        let mut m = grid(300, 1.0);
+        for v in (0..m.centres.len()).step_by(3).filter(|v| v % 300 != 299) {
             m.centres[v] = m.centres[v + 1] - DVec3::new(0.05, 0.0, 0.0);
         }
         let (cluster, merged, _) = merge_clusters(&m.centres, 0.2);
@@ -328,6 +329,8 @@ mod tests {
             })
             .collect();
         assert!(faces.len() < m.faces.len());
+        let touched = m.faces.iter().filter(|f| f.iter().any(|&v| merged[v as usize])).count();
+        assert!(touched > crate::graph::PAR_RADIX_MIN, "{touched} touched faces");
         assert_eq!(remap_faces(&m.faces, &cluster, &merged), faces);
     }
 }
