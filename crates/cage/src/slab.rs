@@ -36,8 +36,8 @@ pub struct SlabOptions {
     /// Pieces of the mid-surface below this fraction of its area are dropped.
     pub min_island: f64,
     /// Rays with less material than this fraction of the median are left out (flaps of a few
-    /// voxels' skin, which would make a paper-thin solid); what of them no ball covers is
-    /// reported ([`ThinFlap`]).
+    /// voxels' skin, which would make a paper-thin solid); what of them lies beyond the sheet's
+    /// reach is reported ([`ThinFlap`], an estimate).
     pub min_radius: f64,
     /// Grid nodes closer than this fraction of the slab's thickness to a bounding-box face take
     /// the most material of the rays between them and that depth: a member ending at the face meets it with its whole section
