@@ -112,6 +112,18 @@ fn dual_face(
 /// Samples per parallel chunk of [`select_faces`].
 const SWEEP_CHUNK: usize = 2048;
 
+/// What one chunk of [`select_faces`]' pass finds for its samples, in sample order.
+#[derive(Debug, Default)]
+struct Found {
+    /// Graph row lengths and the rows, concatenated.
+    lens: Vec<usize>,
+    row_items: Vec<u32>,
+    poles: Vec<Option<u32>>,
+    /// Selected faces: `(key, start, len)` into `flat`, the concatenated cycles.
+    keys: Vec<(u64, u32, u32)>,
+    flat: Vec<u32>,
+}
+
 /// What [`select_faces`]' one pass over the samples' cells gives.
 #[derive(Debug, Clone, Default)]
 pub struct Selection {
@@ -135,21 +147,19 @@ pub struct Selection {
 pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &FaceCriteria) -> Selection {
     let cos_min = criteria.min_separation_angle.cos();
     let n = del.incident.len();
-    /// Per chunk: graph row lengths and rows, poles, face keys `(key, start, len)` into the
-    /// concatenated cycles.
-    type Found = (Vec<usize>, Vec<u32>, Vec<Option<u32>>, Vec<(u64, u32, u32)>, Vec<u32>);
     // Scratch per rayon job: the incident row of `a`, the walk's buffers, the graph rows' marker
     // array, and per sample the last `a` whose edge to it has a tetrahedron that is not inside
     // (such faces are not selected).
     type Scratch = (Vec<(u32, [u32; 4], bool)>, Vec<Around>, Vec<u32>, Vec<u32>, Vec<u32>);
     let chunk = |(incident, around, cycle, seen, outside_edge): &mut Scratch, c: usize| {
-        let (mut lens, mut row_items, mut poles, mut keys, mut flat) = Found::default();
+        let mut found = Found::default();
+        let Found { lens, row_items, poles, keys, flat } = &mut found;
         for a in c * SWEEP_CHUNK..(c * SWEEP_CHUNK + SWEEP_CHUNK).min(n) {
             incident.clear();
             let row = del.incident.neighbours(a);
             incident.extend(row.iter().map(|&t| (t, del.tets[t as usize], vor.class[t as usize] == VertexClass::Inside)));
             let start = row_items.len();
-            push_cell_neighbours(a, incident.iter().map(|i| &i.1), seen, &mut row_items);
+            push_cell_neighbours(a, incident.iter().map(|i| &i.1), seen, row_items);
             lens.push(row_items.len() - start);
             poles.push(crate::poles::inner_pole(row.iter().copied(), vor));
             for (_, tet, _) in incident.iter().filter(|i| !i.2) {
@@ -169,7 +179,7 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
                 }
             }
         }
-        (lens, row_items, poles, keys, flat)
+        found
     };
     let parts: Vec<Found> = (0..n.div_ceil(SWEEP_CHUNK))
         .into_par_iter()
@@ -178,19 +188,19 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
     let found: Vec<(u64, usize, u32, u32)> = parts
         .par_iter()
         .enumerate()
-        .flat_map_iter(|(p, part)| part.3.iter().map(move |&(k, start, len)| (k, p, start, len)))
+        .flat_map_iter(|(p, part)| part.keys.iter().map(move |&(k, start, len)| (k, p, start, len)))
         .collect();
     // The graph rows and poles are joined (sequential copies) beside the sort of the faces.
     let (cycles, (graph, poles)) = rayon::join(
         || {
             let order = crate::graph::par_radix_sort_by_key(&found, |o| o.0).1;
-            let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].4[start as usize..(start + len) as usize]).collect();
+            let rows: Vec<&[u32]> = order.par_iter().map(|&(_, p, start, len)| &parts[p].flat[start as usize..(start + len) as usize]).collect();
             Adjacency::from_rows(&rows)
         },
         || {
             rayon::join(
-                || Adjacency::from_row_chunks(parts.iter().map(|p| (p.0.as_slice(), p.1.as_slice()))),
-                || parts.iter().flat_map(|p| p.2.iter().copied()).collect(),
+                || Adjacency::from_row_chunks(parts.iter().map(|p| (p.lens.as_slice(), p.row_items.as_slice()))),
+                || parts.iter().flat_map(|p| p.poles.iter().copied()).collect(),
             )
         },
     );
