@@ -64,6 +64,10 @@ pub struct UnionReport {
     /// Volumes (positive) of the enclosed cavities filled, together at most [`CAVITY_FILL`] of
     /// the solid's volume, largest first.
     pub filled_cavities: Vec<f64>,
+    /// Volumes (positive) of the enclosed cavities kept (the larger ones, which the FE mesh
+    /// leaves empty), largest first.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub kept_cavities: Vec<f64>,
     /// Non-design bodies not joined because the part fills them ([`part_solid`]), each with the
     /// sampled fraction of its volume outside the part.
     pub unjoined_bodies: Vec<(String, f64)>,
@@ -104,6 +108,12 @@ impl UnionReport {
             self.volume,
             self.self_intersections
         );
+        if !self.kept_cavities.is_empty() {
+            md.push_str(&format!(
+                "- {name}: {}, left empty in the FE mesh (voids of the solid, not of the proposal's material).\n",
+                volume_list("enclosed cavity kept", "enclosed cavities kept", &self.kept_cavities)
+            ));
+        }
         if !self.unjoined_bodies.is_empty() {
             let each: Vec<String> = self.unjoined_bodies.iter().map(|(b, f)| format!("{b} ({:.2} % outside)", 100.0 * f)).collect();
             md.push_str(&format!("- {name}: {} lie inside it (at most {:.0} % of their volume outside when decided), so they are not joined for FE.\n", each.join(", "), 100.0 * FILLED_BODY));
@@ -189,6 +199,7 @@ pub fn fe_solid(name: &str, part: &TriMesh, bodies: &[(String, TriMesh)], trim: 
         pieces: all.iter().filter(|p| p.volume > 0.0).count(),
         dropped: body.dropped,
         filled_cavities: body.filled,
+        kept_cavities: body.kept_cavities,
         unjoined_bodies: Vec::new(),
         notes,
         volume,
@@ -561,7 +572,8 @@ pub fn pieces(mesh: &TriMesh) -> Vec<Piece> {
 /// Enclosed cavities are filled for FE, smallest first, while together they are at most this
 /// fraction of the solid's volume (with every cavity): voids that small change the stiffness by
 /// the order of their volume fraction (the dilute-void estimate), far below the FE's
-/// discretization error, and TetGen meshes one body without cavities.
+/// discretization error, while TetGen would refine its mesh down to their size. Larger ones are
+/// kept and left empty by the FE mesh (its hole points).
 pub const CAVITY_FILL: f64 = 1e-3;
 
 /// Detached pieces dropped above this fraction of the solid's volume are a warning in the report.
@@ -574,6 +586,8 @@ pub(crate) struct OneBody {
     pub dropped: Vec<f64>,
     /// Volumes of the cavities filled, largest first.
     pub filled: Vec<f64>,
+    /// Volumes of the cavities kept, largest first.
+    pub kept_cavities: Vec<f64>,
 }
 
 /// [`one_body`] of all the pieces of `mesh`.
@@ -584,11 +598,11 @@ pub(crate) fn largest_body(mesh: &TriMesh) -> OneBody {
 /// One closed body for FE: the largest piece with its enclosed cavities (pieces of negative
 /// volume whose first vertex has a winding number above 1/2 in it), the smallest of which are
 /// filled (left out) while together at most [`CAVITY_FILL`] of the solid's volume (the largest
-/// piece less every cavity); the other pieces, which the largest does not hold, are dropped (and
+/// piece less every cavity), the others kept; the other pieces, which the largest does not hold, are dropped (and
 /// listed when of positive volume: a cavity of a dropped piece goes with it).
 fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let Some(main) = (0..all.len()).max_by(|&a, &b| all[a].volume.total_cmp(&all[b].volume).then(b.cmp(&a))) else {
-        return OneBody { solid: mesh.clone(), dropped: Vec::new(), filled: Vec::new() };
+        return OneBody { solid: mesh.clone(), dropped: Vec::new(), filled: Vec::new(), kept_cavities: Vec::new() };
     };
     let submesh = |i: usize| TriMesh::new(mesh.positions.clone(), all[i].faces.iter().map(|&f| mesh.triangles[f]).collect());
     let outer = TriangleBvh::new(&submesh(main));
@@ -597,14 +611,17 @@ fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let mut dropped: Vec<f64> = others.into_iter().map(|i| all[i].volume).filter(|&v| v > 0.0).collect();
     cavities.sort_by(|&a, &b| all[b].volume.total_cmp(&all[a].volume).then(a.cmp(&b)));
     let limit = CAVITY_FILL * (all[main].volume + cavities.iter().map(|&i| all[i].volume).sum::<f64>());
-    let (mut kept, mut filled, mut total) = (vec![main], Vec::new(), 0.0);
+    let (mut kept, mut filled, mut kept_cavities, mut total) = (vec![main], Vec::new(), Vec::new(), 0.0);
     for i in cavities {
         match total - all[i].volume <= limit {
             true => {
                 total -= all[i].volume;
                 filled.push(-all[i].volume);
             }
-            false => kept.push(i),
+            false => {
+                kept.push(i);
+                kept_cavities.push(-all[i].volume);
+            }
         }
     }
     let mut faces: Vec<usize> = kept.iter().flat_map(|&i| all[i].faces.iter().copied()).collect();
@@ -613,7 +630,8 @@ fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let largest_first = |v: &mut Vec<f64>| v.sort_by(|a, b| b.total_cmp(a));
     largest_first(&mut dropped);
     largest_first(&mut filled);
-    OneBody { solid: compact(&TriMesh::new(mesh.positions.clone(), triangles)), dropped, filled }
+    largest_first(&mut kept_cavities);
+    OneBody { solid: compact(&TriMesh::new(mesh.positions.clone(), triangles)), dropped, filled, kept_cavities }
 }
 
 /// The mesh with every vertex whose faces form several fans (pieces or sheets of the solid that

@@ -5,6 +5,8 @@
 use glam::DVec3;
 use medialcad_explore::boundary::flatten_planes;
 use medialcad_explore::union::{fe_solid, part_solid, pieces, resolve_part, split_pinched_vertices, union_all, Trim, CAVITY_FILL, DROPPED_WARNING, FILLED_BODY};
+use medialcad_fem::meshing::{mesh_bodies, MeshOptions};
+use medialcad_fem::ElementOrder;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::primitives::box_mesh;
 use medialcad_mesh::TriMesh;
@@ -60,8 +62,9 @@ fn cavity(lo: DVec3, hi: DVec3) -> TriMesh {
 
 /// A 10 mm cube with two enclosed cavities (0.5 mm, below [`CAVITY_FILL`] of its volume, and
 /// 3 mm, above it) and a detached 0.5 mm cube: the solid for FE is one body with the large
-/// cavity, V = 1000 - 27; the small cavity is reported filled and the detached cube dropped,
-/// each with its volume, and the FE mesher's check finds one body and one cavity.
+/// cavity, V = 1000 - 27; the small cavity is reported filled, the large one kept and the
+/// detached cube dropped, each with its volume, the FE mesher's check finds one body and one
+/// cavity, and its tet mesh leaves the cavity empty (V 973).
 #[test]
 fn small_cavities_are_filled_and_detached_pieces_dropped() {
     let cube = box_mesh(DVec3::ZERO, DVec3::splat(10.0));
@@ -77,13 +80,17 @@ fn small_cavities_are_filled_and_detached_pieces_dropped() {
     assert!((fe.solid.signed_volume() - 973.0).abs() < 1e-9 && (r.volume - 973.0).abs() < 1e-9, "{r:?}");
     let line = r.markdown("cube");
     assert!(line.contains("1 enclosed cavity filled (V 0.125)") && line.contains("1 detached piece dropped (V 0.125)"), "{line}");
+    assert!(r.kept_cavities.len() == 1 && (r.kept_cavities[0] - 27.0).abs() < 1e-9, "{r:?}");
+    assert!(line.contains("1 enclosed cavity kept (V 27.000), left empty in the FE mesh"), "{line}");
     let options = RepairOptions { min_island_fraction: 0.0, ..RepairOptions::default() };
     let (_, check) = check_and_repair(&fe.solid, &options).expect("checked");
     assert_eq!(check.bodies.iter().map(|b| b.cavity_in.is_some()).collect::<Vec<_>>(), [false, true], "{:?}", check.bodies);
+    let tet4 = MeshOptions { target_size: Some(2.0), order: ElementOrder::Tet4, ..MeshOptions::default() };
+    let mesh = mesh_bodies(&[("cube".into(), fe.solid.clone())], &tet4).expect("meshed");
+    assert!((mesh.mesh.volume() - 973.0).abs() < 1e-9, "{}", mesh.mesh.volume());
 }
 
-/// With only the small cavity, the solid for FE is one closed body without cavities, as TetGen
-/// needs.
+/// With only the small cavity, the solid for FE is one closed body without cavities.
 #[test]
 fn a_cube_with_a_small_cavity_becomes_one_body() {
     let part = both(&box_mesh(DVec3::ZERO, DVec3::splat(10.0)), &cavity(DVec3::splat(2.0), DVec3::splat(2.5)));

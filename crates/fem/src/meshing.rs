@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::sync::TETGEN_LOCK;
+use medialcad_mesh::topology::{edge_faces, face_components};
 use medialcad_mesh::TriMesh;
 use tritet::Tetgen;
 
@@ -89,10 +90,13 @@ pub fn mesh_bodies(
             i + 1
         )));
     }
-    let checked: Vec<(String, TriMesh)> = bodies
+    let (checked, body_holes): (Vec<(String, TriMesh)>, Vec<Vec<DVec3>>) = bodies
         .iter()
-        .map(|(name, body)| Ok((name.clone(), checked_body(name, body)?)))
-        .collect::<Result<_, FemError>>()?;
+        .map(|(name, body)| checked_body(name, body).map(|(mesh, holes)| ((name.clone(), mesh), holes)))
+        .collect::<Result<Vec<_>, FemError>>()?
+        .into_iter()
+        .unzip();
+    let holes = body_holes.concat();
     let plc = Plc::build(&checked)?;
     let size = match options.target_size {
         Some(h) if h > 0.0 && h.is_finite() => h,
@@ -111,10 +115,11 @@ pub fn mesh_bodies(
     let tet4 = match run_tetgen(
         &plc,
         &regions,
+        &holes,
         Some((max_volume, options.radius_edge_ratio)),
     )? {
         Some(mesh) => mesh,
-        None => return Err(diagnose_failure(&checked)),
+        None => return Err(diagnose_failure(&checked, &body_holes)),
     };
     let mesh = match options.order {
         ElementOrder::Tet4 => tet4,
@@ -149,9 +154,11 @@ pub fn default_target_size(bodies: &[(String, TriMesh)]) -> f64 {
 }
 
 /// A body surface checked and repaired by [`check_and_repair`] (welded, cleaned, oriented
-/// outward): an error naming the body and a location unless it is one closed manifold piece
-/// without self-intersections or cavities, enclosing a positive volume.
-fn checked_body(name: &str, body: &TriMesh) -> Result<TriMesh, FemError> {
+/// outward, cavities inward), with one point inside each of its enclosed cavities (TetGen's hole
+/// points, [`cavity_point`]): an error naming the body and a location unless it is one closed
+/// manifold solid (with any number of enclosed cavities, but nothing inside them) without
+/// self-intersections, enclosing a positive volume.
+fn checked_body(name: &str, body: &TriMesh) -> Result<(TriMesh, Vec<DVec3>), FemError> {
     let options = RepairOptions {
         min_island_fraction: 0.0,
         ..RepairOptions::default()
@@ -169,18 +176,14 @@ fn checked_body(name: &str, body: &TriMesh) -> Result<TriMesh, FemError> {
             ),
         ));
     }
-    if report.bodies.len() != 1 {
-        let cavities = report
-            .bodies
-            .iter()
-            .filter(|b| b.cavity_in.is_some())
-            .count();
+    let solids = report.bodies.iter().filter(|b| b.cavity_in.is_none()).count();
+    if solids != 1 {
         return Err(body_error(
             name,
             format!(
-                "the surface has {} separate pieces ({cavities} of them enclosed cavities); give each solid \
-                 piece as its own body (cavities are not supported)",
-                report.bodies.len()
+                "the surface has {solids} separate solid pieces (and {} enclosed cavities); give \
+                 each solid piece as its own body",
+                report.bodies.len() - solids
             ),
         ));
     }
@@ -192,7 +195,19 @@ fn checked_body(name: &str, body: &TriMesh) -> Result<TriMesh, FemError> {
             format!("the surface encloses no volume (signed volume {volume:e}): it is flat"),
         ));
     }
-    Ok(repaired)
+    let holes = if report.bodies.len() == 1 {
+        Vec::new()
+    } else {
+        let face_body = face_components(&repaired.triangles, &edge_faces(&repaired.triangles));
+        (0..report.bodies.len() as u32)
+            .filter(|&b| report.bodies[b as usize].cavity_in.is_some())
+            .map(|b| {
+                let faces: Vec<usize> = (0..face_body.len()).filter(|&f| face_body[f] == b).collect();
+                cavity_point(name, &repaired, &faces)
+            })
+            .collect::<Result<_, _>>()?
+    };
+    Ok((repaired, holes))
 }
 
 /// The piecewise linear complex handed to TetGen: merged points and deduplicated facets with
@@ -298,27 +313,38 @@ impl Welder {
 /// A point strictly inside a closed outward-oriented body: halfway between the centroid of its
 /// largest triangle and the first surface hit of a ray cast inward from there.
 fn interior_point(name: &str, body: &TriMesh) -> Result<DVec3, FemError> {
-    let largest = (0..body.triangles.len())
-        .max_by(|&a, &b| {
-            body.face_normal_scaled(a)
-                .length()
-                .total_cmp(&body.face_normal_scaled(b).length())
-        })
-        .ok_or_else(|| FemError::Meshing(format!("body '{name}' has no triangles")))?;
+    let all: Vec<usize> = (0..body.triangles.len()).collect();
+    halfway_inside(body, &all, -1.0).ok_or_else(|| {
+        FemError::Meshing(format!(
+            "body '{name}': no surface behind its largest triangle (open or inside out)"
+        ))
+    })
+}
+
+/// A point strictly inside the enclosed cavity of `body` whose (inward-oriented) shell is the
+/// triangles `faces`: halfway between the centroid of the shell's largest triangle and the first
+/// hit of a ray cast from there along its normal, into the void.
+fn cavity_point(name: &str, body: &TriMesh, faces: &[usize]) -> Result<DVec3, FemError> {
+    halfway_inside(body, faces, 1.0).ok_or_else(|| {
+        FemError::Meshing(format!("body '{name}': a cavity shell has no surface across it"))
+    })
+}
+
+/// Halfway between the centroid of the largest of the triangles `faces` of `body` and the first
+/// hit of a ray from there along `side` times the triangle's normal, among the same triangles.
+fn halfway_inside(body: &TriMesh, faces: &[usize], side: f64) -> Option<DVec3> {
+    let area = |f: usize| body.face_normal_scaled(f).length();
+    let &largest = faces.iter().max_by(|&&a, &&b| area(a).total_cmp(&area(b)))?;
     let [a, b, c] = body.corners(largest);
     let origin = (a + b + c) / 3.0;
-    let dir = -body.face_normal_scaled(largest).normalize();
-    let hit = (0..body.triangles.len())
-        .filter(|&t| t != largest)
-        .filter_map(|t| ray_triangle(origin, dir, body.corners(t)))
+    let dir = side * body.face_normal_scaled(largest).normalize();
+    let hit = faces
+        .iter()
+        .filter(|&&t| t != largest)
+        .filter_map(|&t| ray_triangle(origin, dir, body.corners(t)))
         .filter(|&t| t > 0.0)
-        .min_by(f64::total_cmp)
-        .ok_or_else(|| {
-            FemError::Meshing(format!(
-                "body '{name}': no surface behind its largest triangle (open or inside out)"
-            ))
-        })?;
-    Ok(origin + dir * (0.5 * hit))
+        .min_by(f64::total_cmp)?;
+    Some(origin + dir * (0.5 * hit))
 }
 
 /// Ray parameter of the intersection of `origin + t dir` with a triangle (edges included).
@@ -337,12 +363,14 @@ fn ray_triangle(origin: DVec3, dir: DVec3, [a, b, c]: [DVec3; 3]) -> Option<f64>
     (u >= -eps && v >= -eps && u + v <= 1.0 + eps).then(|| e2.dot(q) / det)
 }
 
-/// Run TetGen on the complex with one region point per body. `quality` is (maximum element
-/// volume, radius-edge ratio); `None` meshes without size limits (used to diagnose failures).
-/// Returns `None` when TetGen produces no elements.
+/// Run TetGen on the complex with one region point per body and one hole point per enclosed
+/// cavity (TetGen removes the tetrahedra connected to a hole point without crossing a facet).
+/// `quality` is (maximum element volume, radius-edge ratio); `None` meshes without size limits
+/// (used to diagnose failures). Returns `None` when TetGen produces no elements.
 fn run_tetgen(
     plc: &Plc,
     regions: &[DVec3],
+    holes: &[DVec3],
     quality: Option<(f64, f64)>,
 ) -> Result<Option<TetMesh>, FemError> {
     let tetgen_err = |e: &str| FemError::Meshing(format!("TetGen: {e}"));
@@ -353,7 +381,7 @@ fn run_tetgen(
         plc.points.len(),
         Some(vec![3; plc.facets.len()]),
         Some(regions.len()),
-        None,
+        (!holes.is_empty()).then_some(holes.len()),
     )
     .map_err(tetgen_err)?;
     for (i, p) in plc.points.iter().enumerate() {
@@ -369,6 +397,9 @@ fn run_tetgen(
     for (i, p) in regions.iter().enumerate() {
         tg.set_region(i, i as i32 + 1, p.x, p.y, p.z, max_volume)
             .map_err(tetgen_err)?;
+    }
+    for (i, p) in holes.iter().enumerate() {
+        tg.set_hole(i, p.x, p.y, p.z).map_err(tetgen_err)?;
     }
     tg.generate_mesh(false, false, max_volume, quality.map(|q| q.1))
         .map_err(tetgen_err)?;
@@ -412,13 +443,14 @@ fn read_output(tg: &Tetgen, n_regions: usize) -> Result<TetMesh, FemError> {
 /// Find out why TetGen failed: mesh each body alone, without quality constraints, and name the
 /// first that fails; if each works alone, the bodies overlap or their interfaces do not match.
 /// The bodies passed [`checked_body`], so a body TetGen rejects alone is closed and free of
-/// crossings at the check's tolerance: TetGen finds a feature below its own tolerance.
-fn diagnose_failure(bodies: &[(String, TriMesh)]) -> FemError {
-    for (name, body) in bodies {
+/// crossings at the check's tolerance: TetGen finds a feature below its own tolerance. `holes`:
+/// each body's cavity points.
+fn diagnose_failure(bodies: &[(String, TriMesh)], holes: &[Vec<DVec3>]) -> FemError {
+    for ((name, body), holes) in bodies.iter().zip(holes) {
         let single = [(name.clone(), body.clone())];
         let alone = Plc::build(&single)
             .and_then(|plc| Ok((plc, interior_point(name, body)?)))
-            .and_then(|(plc, p)| run_tetgen(&plc, &[p], None));
+            .and_then(|(plc, p)| run_tetgen(&plc, &[p], holes, None));
         if !matches!(alone, Ok(Some(_))) {
             let shortest = body
                 .triangles

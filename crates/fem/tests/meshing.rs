@@ -190,6 +190,28 @@ fn inside_out_body_is_reoriented() {
 }
 
 #[test]
+fn enclosed_cavities_are_left_empty() {
+    // A 4 mm cube with a 2 mm cubic void in the middle (its shell given outward, as a
+    // separate STL body would be: the check turns it inward).
+    let mut hollow = box_mesh(DVec3::ZERO, DVec3::splat(4.0));
+    hollow.append(&box_mesh(DVec3::ONE, DVec3::splat(3.0)));
+    let m = mesh_bodies(&[("hollow".into(), hollow.clone())], &tet4(0.5)).unwrap();
+    assert!(rel(m.mesh.volume(), 64.0 - 8.0) < 1e-9, "volume {}", m.mesh.volume());
+    let area: f64 = m.faces.iter().map(|f| m.face_area(f)).sum();
+    assert!(rel(area, 96.0 + 24.0) < 1e-9, "boundary area {area}");
+    let in_void = |p: DVec3| p.cmpgt(DVec3::ONE).all() && p.cmplt(DVec3::splat(3.0)).all();
+    assert!((0..m.mesh.n_elements()).all(|e| {
+        let c = m.mesh.element(e)[..4].iter().map(|&v| m.mesh.nodes[v as usize]).sum::<DVec3>() / 4.0;
+        !in_void(c)
+    }));
+    // Something inside the void is a second solid piece, which one body cannot be.
+    let mut with_core = hollow;
+    with_core.append(&box_mesh(DVec3::splat(1.5), DVec3::splat(2.5)));
+    let msg = mesh_bodies(&[("cored".into(), with_core)], &tet4(0.5)).unwrap_err().to_string();
+    assert!(msg.contains("'cored'") && msg.contains("2 separate solid pieces (and 1 enclosed cavities)"), "{msg}");
+}
+
+#[test]
 fn overlapping_bodies_and_split_bodies_are_rejected() {
     let a = box_mesh(DVec3::ZERO, DVec3::ONE);
     let b = box_mesh(DVec3::splat(0.5), DVec3::splat(1.5));
@@ -216,7 +238,7 @@ fn overlapping_bodies_and_split_bodies_are_rejected() {
         .to_string();
     eprintln!("{msg}");
     assert!(
-        msg.contains("'pair'") && msg.contains("2 separate pieces"),
+        msg.contains("'pair'") && msg.contains("2 separate solid pieces"),
         "{msg}"
     );
 }

@@ -2,6 +2,8 @@
 
 use std::collections::HashMap;
 
+use crate::union_find::UnionFind;
+
 /// The unique undirected edges `[a, b]` with `a < b`, in first-seen order.
 pub fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
     let mut seen = HashMap::new();
@@ -16,6 +18,32 @@ pub fn unique_edges(triangles: &[[u32; 3]]) -> Vec<[u32; 2]> {
         }
     }
     edges
+}
+
+/// The body of every face: the components of faces connected across edges (`edges`: those of
+/// [`edge_faces`]), numbered by their first face.
+pub fn face_components(triangles: &[[u32; 3]], edges: &HashMap<[u32; 2], Vec<u32>>) -> Vec<u32> {
+    let mut sets = UnionFind::new(triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            for &g in edges.get(&[a.min(b), a.max(b)]).into_iter().flatten() {
+                sets.union(f as u32, g);
+            }
+        }
+    }
+    let mut body_of_root = vec![u32::MAX; triangles.len()];
+    let mut count = 0;
+    (0..triangles.len() as u32)
+        .map(|f| {
+            let root = sets.find(f) as usize;
+            if body_of_root[root] == u32::MAX {
+                body_of_root[root] = count;
+                count += 1;
+            }
+            body_of_root[root]
+        })
+        .collect()
 }
 
 /// For every undirected edge `[a, b]` (a < b), the triangles that use it. An edge with one

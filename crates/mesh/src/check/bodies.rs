@@ -5,10 +5,9 @@ use std::collections::{HashMap, VecDeque};
 
 use glam::DVec3;
 
-use crate::union_find::UnionFind;
 use super::winding::winding_number;
 use super::BodyReport;
-use crate::topology::edge_faces;
+use crate::topology::{edge_faces, face_components};
 use crate::types::bbox_of;
 
 /// Most vertices of a body tested for lying inside another body.
@@ -26,7 +25,7 @@ pub(super) struct Bodies {
 /// nested an odd number of times inside other closed bodies: those are cavities and face inward.
 pub(super) fn orient_bodies(positions: &[DVec3], triangles: &[[u32; 3]]) -> Bodies {
     let edges = edge_faces(triangles);
-    let face_body = components(triangles, &edges);
+    let face_body = face_components(triangles, &edges);
     let count = face_body.iter().max().map_or(0, |&b| b as usize + 1);
     let mut oriented = triangles.to_vec();
     let orientable = orient_consistently(&mut oriented, &edges);
@@ -90,30 +89,6 @@ fn flip(t: &mut [u32; 3]) {
 /// Whether triangle `t` runs along the directed edge `a -> b`.
 fn has_directed_edge(t: [u32; 3], a: u32, b: u32) -> bool {
     (0..3).any(|k| t[k] == a && t[(k + 1) % 3] == b)
-}
-
-/// Body index of every face: edge-connected components numbered by their first face.
-fn components(triangles: &[[u32; 3]], edges: &HashMap<[u32; 2], Vec<u32>>) -> Vec<u32> {
-    let mut sets = UnionFind::new(triangles.len());
-    for (f, &t) in triangles.iter().enumerate() {
-        for e in edges_of(t) {
-            for &g in edges.get(&e).into_iter().flatten() {
-                sets.union(f as u32, g);
-            }
-        }
-    }
-    let mut body_of_root = vec![u32::MAX; triangles.len()];
-    let mut count = 0;
-    (0..triangles.len() as u32)
-        .map(|f| {
-            let root = sets.find(f) as usize;
-            if body_of_root[root] == u32::MAX {
-                body_of_root[root] = count;
-                count += 1;
-            }
-            body_of_root[root]
-        })
-        .collect()
 }
 
 /// Flip faces so that neighbours across every manifold edge (exactly two faces) traverse it in
