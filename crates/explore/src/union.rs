@@ -110,7 +110,7 @@ impl UnionReport {
         );
         if !self.kept_cavities.is_empty() {
             md.push_str(&format!(
-                "- {name}: {}, left empty in the FE mesh (voids of the solid, not of the proposal's material).\n",
+                "- {name}: {}, left empty in the FE mesh (voids enclosed in the solid).\n",
                 volume_list("enclosed cavity kept", "enclosed cavities kept", &self.kept_cavities)
             ));
         }

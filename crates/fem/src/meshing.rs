@@ -7,6 +7,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 use medialcad_mesh::check::{check_and_repair, RepairOptions};
 use medialcad_mesh::sync::TETGEN_LOCK;
+use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::topology::{edge_faces, face_components};
 use medialcad_mesh::TriMesh;
 use tritet::Tetgen;
@@ -71,7 +72,9 @@ impl BodyMesh {
 }
 
 /// Mesh the closed, outward-oriented bodies `bodies` (name, surface) as one conforming tet mesh.
-/// Touching bodies must share their interface triangles (coincident vertices are merged). Nodes
+/// Touching bodies must share their interface triangles (coincident vertices are merged). A
+/// body's enclosed cavities stay empty unless another body fills them (an insert); their walls
+/// are boundary faces of the body. Nodes
 /// and elements come in Morton order ([`TetMesh::spatially_ordered`]).
 pub fn mesh_bodies(
     bodies: &[(String, TriMesh)],
@@ -96,7 +99,16 @@ pub fn mesh_bodies(
         .collect::<Result<Vec<_>, FemError>>()?
         .into_iter()
         .unzip();
-    let holes = body_holes.concat();
+    // A cavity that another body fills (an insert sharing its walls) is not empty: its hole
+    // point would carve that body away.
+    let solids: Vec<TriangleBvh> = checked.iter().map(|(_, body)| TriangleBvh::new(body)).collect();
+    let holes: Vec<DVec3> = body_holes
+        .iter()
+        .enumerate()
+        .flat_map(|(b, holes)| holes.iter().map(move |&p| (b, p)))
+        .filter(|&(b, p)| solids.iter().enumerate().all(|(other, solid)| other == b || !solid.contains(p)))
+        .map(|(_, p)| p)
+        .collect();
     let plc = Plc::build(&checked)?;
     let size = match options.target_size {
         Some(h) if h > 0.0 && h.is_finite() => h,
@@ -121,6 +133,9 @@ pub fn mesh_bodies(
         Some(mesh) => mesh,
         None => return Err(diagnose_failure(&checked, &body_holes)),
     };
+    if let Some(b) = (0..checked.len()).find(|&b| !tet4.region.contains(&(b as u32))) {
+        return Err(body_error(&checked[b].0, "TetGen left no elements in this body"));
+    }
     let mesh = match options.order {
         ElementOrder::Tet4 => tet4,
         ElementOrder::Tet10 => tet4.to_tet10(),
@@ -178,12 +193,16 @@ fn checked_body(name: &str, body: &TriMesh) -> Result<(TriMesh, Vec<DVec3>), Fem
     }
     let solids = report.bodies.iter().filter(|b| b.cavity_in.is_none()).count();
     if solids != 1 {
+        let cavities = match report.bodies.len() - solids {
+            0 => String::new(),
+            1 => " and an enclosed cavity".to_string(),
+            n => format!(" and {n} enclosed cavities"),
+        };
         return Err(body_error(
             name,
             format!(
-                "the surface has {solids} separate solid pieces (and {} enclosed cavities); give \
-                 each solid piece as its own body",
-                report.bodies.len() - solids
+                "the surface has {solids} separate solid pieces{cavities}; give each solid piece \
+                 as its own body (one filling another's cavity shares the cavity's walls)"
             ),
         ));
     }
@@ -203,6 +222,8 @@ fn checked_body(name: &str, body: &TriMesh) -> Result<(TriMesh, Vec<DVec3>), Fem
             .filter(|&b| report.bodies[b as usize].cavity_in.is_some())
             .map(|b| {
                 let faces: Vec<usize> = (0..face_body.len()).filter(|&f| face_body[f] == b).collect();
+                // Both number the bodies by their first face (no island is dropped here).
+                debug_assert_eq!(faces.len(), report.bodies[b as usize].faces);
                 cavity_point(name, &repaired, &faces)
             })
             .collect::<Result<_, _>>()?

@@ -31,7 +31,7 @@ pub enum Selector {
         normal: [f64; 3],
         tolerance: f64,
     },
-    /// The whole outer boundary of the named body.
+    /// The whole boundary of the named body (with the walls of its enclosed cavities, if any).
     Body(String),
 }
 

@@ -208,7 +208,24 @@ fn enclosed_cavities_are_left_empty() {
     let mut with_core = hollow;
     with_core.append(&box_mesh(DVec3::splat(1.5), DVec3::splat(2.5)));
     let msg = mesh_bodies(&[("cored".into(), with_core)], &tet4(0.5)).unwrap_err().to_string();
-    assert!(msg.contains("'cored'") && msg.contains("2 separate solid pieces (and 1 enclosed cavities)"), "{msg}");
+    assert!(msg.contains("'cored'") && msg.contains("2 separate solid pieces and an enclosed cavity"), "{msg}");
+}
+
+#[test]
+fn cavities_given_first_and_a_cavity_filled_by_an_insert() {
+    // Two 1 mm voids given before a finely gridded 4 mm cube, so that they are the surface's
+    // first bodies and have its largest triangles (where the region point starts).
+    let mut part = box_mesh(DVec3::splat(0.5), DVec3::splat(1.5));
+    part.append(&box_mesh(DVec3::splat(2.5), DVec3::splat(3.5)));
+    part.append(&shapes::grid_box(DVec3::ZERO, DVec3::splat(4.0), 8));
+    let m = mesh_bodies(&[("voids".into(), part.clone())], &tet4(0.5)).unwrap();
+    assert!(rel(m.mesh.volume(), 64.0 - 2.0) < 1e-9, "volume {}", m.mesh.volume());
+    // An insert that fills one void, sharing its walls, is meshed as its own region; the other
+    // void stays empty.
+    let insert = box_mesh(DVec3::splat(2.5), DVec3::splat(3.5));
+    let m = mesh_bodies(&[("voids".into(), part), ("insert".into(), insert)], &tet4(0.5)).unwrap();
+    let region_volume = |r: u32| (0..m.mesh.n_elements()).filter(|&e| m.mesh.region[e] == r).map(|e| m.mesh.element_volume(e)).sum::<f64>();
+    assert!(rel(region_volume(0), 62.0) < 1e-9 && rel(region_volume(1), 1.0) < 1e-9, "{} {}", region_volume(0), region_volume(1));
 }
 
 #[test]
