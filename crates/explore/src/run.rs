@@ -278,17 +278,11 @@ pub(crate) fn fe_mesh(model: &FeModel, mesh: &TriMesh, element_size: f64, kind: 
         "rebuilt from the part's signed distance on a lattice of spacing {h}: volume {volume:.6e} ({:+.2} % of the part's {part_volume:.6e})",
         100.0 * change,
     );
-    if !body.dropped.is_empty() || !body.filled.is_empty() || !body.kept_cavities.is_empty() {
-        let _ = write!(
-            surface,
-            ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e}), {} cavities kept empty ({:.3e})",
-            body.dropped.len(),
-            body.dropped.iter().sum::<f64>(),
-            body.filled.len(),
-            body.filled.iter().sum::<f64>(),
-            body.kept_cavities.len(),
-            body.kept_cavities.iter().sum::<f64>()
-        );
+    if !body.dropped.is_empty() || !body.filled.is_empty() {
+        let _ = write!(surface, ", {} detached pieces dropped ({:.3e} in all), {} cavities filled ({:.3e})", body.dropped.len(), body.dropped.iter().sum::<f64>(), body.filled.len(), body.filled.iter().sum::<f64>());
+    }
+    if !body.kept_cavities.is_empty() {
+        let _ = write!(surface, ", {} cavities kept empty ({:.3e})", body.kept_cavities.len(), body.kept_cavities.iter().sum::<f64>());
     }
     let _ = writeln!(surface, "; then FE surface {}", remeshed.volume);
     let meshed = mesh_model(model, &design(remeshed.mesh), progress).map_err(|e| context(e.to_string()))?;
