@@ -598,8 +598,8 @@ pub(crate) fn largest_body(mesh: &TriMesh) -> OneBody {
 /// One closed body for FE: the largest piece with its enclosed cavities (pieces of negative
 /// volume whose first vertex has a winding number above 1/2 in it), the smallest of which are
 /// filled (left out) while together at most [`CAVITY_FILL`] of the solid's volume (the largest
-/// piece less every cavity), the others kept; the other pieces, which the largest does not hold, are dropped (and
-/// listed when of positive volume: a cavity of a dropped piece goes with it).
+/// piece less every cavity) and the rest kept; the pieces that the largest does not hold are
+/// dropped (and listed when of positive volume: a cavity of a dropped piece goes with it).
 fn one_body(mesh: &TriMesh, all: &[Piece]) -> OneBody {
     let Some(main) = (0..all.len()).max_by(|&a, &b| all[a].volume.total_cmp(&all[b].volume).then(b.cmp(&a))) else {
         return OneBody { solid: mesh.clone(), dropped: Vec::new(), filled: Vec::new(), kept_cavities: Vec::new() };

@@ -74,8 +74,8 @@ impl BodyMesh {
 /// Mesh the closed, outward-oriented bodies `bodies` (name, surface) as one conforming tet mesh.
 /// Touching bodies must share their interface triangles (coincident vertices are merged). A
 /// body's enclosed cavities stay empty unless another body fills them (an insert); their walls
-/// are boundary faces of the body. Nodes
-/// and elements come in Morton order ([`TetMesh::spatially_ordered`]).
+/// are boundary faces of the body. Nodes and elements come in Morton order
+/// ([`TetMesh::spatially_ordered`]).
 pub fn mesh_bodies(
     bodies: &[(String, TriMesh)],
     options: &MeshOptions,
@@ -101,14 +101,18 @@ pub fn mesh_bodies(
         .unzip();
     // A cavity that another body fills (an insert sharing its walls) is not empty: its hole
     // point would carve that body away.
-    let solids: Vec<TriangleBvh> = checked.iter().map(|(_, body)| TriangleBvh::new(body)).collect();
-    let holes: Vec<DVec3> = body_holes
-        .iter()
-        .enumerate()
-        .flat_map(|(b, holes)| holes.iter().map(move |&p| (b, p)))
-        .filter(|&(b, p)| solids.iter().enumerate().all(|(other, solid)| other == b || !solid.contains(p)))
-        .map(|(_, p)| p)
-        .collect();
+    let holes: Vec<DVec3> = if body_holes.iter().all(Vec::is_empty) {
+        Vec::new()
+    } else {
+        let solids: Vec<TriangleBvh> = checked.iter().map(|(_, body)| TriangleBvh::new(body)).collect();
+        body_holes
+            .iter()
+            .enumerate()
+            .flat_map(|(b, holes)| holes.iter().map(move |&p| (b, p)))
+            .filter(|&(b, p)| solids.iter().enumerate().all(|(other, solid)| other == b || !solid.contains(p)))
+            .map(|(_, p)| p)
+            .collect()
+    };
     let plc = Plc::build(&checked)?;
     let size = match options.target_size {
         Some(h) if h > 0.0 && h.is_finite() => h,
