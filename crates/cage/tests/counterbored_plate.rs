@@ -89,9 +89,11 @@ fn the_cage_is_no_worse_than_the_first_segmentations() {
     };
     let (chosen, d) = build(&CageOptions::default());
     let (first, other) = build(&CageOptions { wide_segmentation: None, ..CageOptions::default() });
-    if first.mesh.faces.len() <= budget {
-        assert!(d <= other, "chosen {d} against {other} of the first segmentation alone");
-    }
+    // Each path is rebuilt coarser until it fits the budget (module docs of build.rs), so the
+    // first segmentation's cage is one of the candidates the default choice weighs, and the
+    // choice takes the candidate within the budget closest by the swept-ball Hausdorff distance.
+    assert!(first.mesh.faces.len() <= budget, "the first segmentation's cage has {} faces for {budget}", first.mesh.faces.len());
+    assert!(d <= other, "chosen {d} against {other} of the first segmentation alone");
     let stats = cage_stats(&chosen);
     assert!(stats.faces <= budget, "{} faces for {budget}", stats.faces);
     assert!(stats.non_quad_faces.is_empty() && stats.face_intersections == 0 && stats.components == 1, "{stats:?}");

@@ -22,11 +22,18 @@ fn plate_cage_is_one_all_quad_sheet_on_the_mid_plane() {
         assert!((p.z - 3.0).abs() <= 0.2, "vertex {p} off the mid-plane");
     }
     let boundary = common::on_boundary(&cage);
+    let mut checked = 0;
     for ((r, p), b) in cage.radii.iter().zip(&cage.mesh.positions).zip(boundary) {
         if !b {
             assert!((r - 3.0).abs() <= 0.03 * 3.0, "radius {r} at {p}");
+            checked += 1;
         }
     }
+    // Euler on an all-quad sheet with three boundary loops (V - E + F = 2 - 3, 4 F = 2 E - E_b,
+    // V = V_i + E_b) gives V_i = F - E_b / 2 - 1 interior vertices: all of them are checked,
+    // and a plate sheet is mostly interior (a grid of n x m quads has (n - 1)(m - 1)).
+    assert_eq!(checked, stats.faces - stats.boundary_edges / 2 - 1, "interior vertices checked ({stats:?})");
+    assert!(2 * checked >= stats.faces, "{checked} interior vertices for {} faces", stats.faces);
     // The rims lie inside the plate outline, about one radius in from its sides.
     for p in &cage.mesh.positions {
         assert!(p.x > 0.0 && p.x < 100.0 && p.y > 0.0 && p.y < 60.0, "vertex {p} outside the plate");

@@ -10,6 +10,11 @@ use medialcad_cage::topology::polygon_edge_faces;
 use medialcad_cage::{build_cage, cage_stats, CageOptions};
 use medialcad_mesh::progress::NoProgress;
 
+/// Fewest interior vertices of a sheet whose radius is checked: inside its rims and 3 mm off the
+/// axis a sheet spans about 45 x 26 mm, a grid of 5 x 2 vertices even at 8 mm quads (fewer than
+/// four quads across the 30 mm plates).
+const MIN_INTERIOR: usize = 10;
+
 /// Distance of `p` from the z axis.
 fn off_axis(p: DVec3) -> f64 {
     p.truncate().length()
@@ -64,9 +69,13 @@ fn y_cage_is_three_sheets_sharing_one_chain_along_z() {
     }
     // Radii: 2 away from rims and the junction (where the medial ball grows to 2.31 at the
     // axis); 5 % allows the Voronoi noise at the re-entrant corners beside the junction.
-    for ((p, r), b) in cage.mesh.positions.iter().zip(&cage.radii).zip(&boundary) {
+    let mut checked = [0usize; 3];
+    for (v, ((p, r), b)) in cage.mesh.positions.iter().zip(&cage.radii).zip(&boundary).enumerate() {
         if !b && off_axis(*p) > 3.0 {
             assert!((r - 2.0).abs() <= 0.05 * 2.0, "radius {r} at {p}");
+            checked[cage.vertex_group[v] as usize] += 1;
         }
     }
+    // Every sheet (about 45 x 26 mm inside its rims and 3 mm off the axis) has interior vertices.
+    assert!(checked.iter().all(|&n| n >= MIN_INTERIOR), "interior vertices checked per sheet {checked:?}");
 }
