@@ -57,27 +57,38 @@ fn a_cage_without_groups_gets_one() {
     assert_eq!(cage.vertex_group, vec![0; 4]);
 }
 
+/// Whether the message of `err` names `path`.
+fn names_file(err: &CageError, path: &std::path::Path) -> bool {
+    err.to_string().contains(&*path.display().to_string())
+}
+
 #[test]
 fn bad_files_give_clear_errors() {
+    use medialcad_mesh::MeshError;
     let dir = scratch("bad");
-    let cases = [
-        ("empty.obj", ""),
-        ("novertex.obj", "# nothing\n"),
-        ("nan.obj", "v 0 0 0\nv nan 0 0\nv 1 1 0\nf 1 2 3\n"),
-        ("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 2 3\n"),
-        ("range.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n"),
+    // Each file, and what its error must say: the variant and the index it points at (OBJ
+    // indices are 1-based, the errors' 0-based).
+    type Expect = fn(&CageError) -> bool;
+    let cases: [(&str, &str, Expect, &str); 5] = [
+        ("empty.obj", "", |e| matches!(e, CageError::Mesh(MeshError::Parse { .. })), "empty"),
+        ("novertex.obj", "# nothing\n", |e| matches!(e, CageError::Mesh(MeshError::Empty(_))), "no faces"),
+        ("nan.obj", "v 0 0 0\nv nan 0 0\nv 1 1 0\nf 1 2 3\n", |e| matches!(e, CageError::Mesh(MeshError::Parse { .. } | MeshError::NonFinite { vertex: 1 })), "non-finite coordinate (NaN or infinity) at vertex 1"),
+        ("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 2 3\n", |e| matches!(e, CageError::DegenerateFace { face: 0, vertex: 1 }), "face 0 uses vertex 1"),
+        ("range.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n", |e| matches!(e, CageError::Mesh(MeshError::Parse { .. } | MeshError::IndexOutOfRange { face: 0, vertex: 8, count: 3 })), "face 0 refers to vertex 8, but the mesh has only 3 vertices"),
     ];
-    for (name, text) in cases {
+    for (name, text, variant, says) in cases {
         let path = dir.join(name);
         std::fs::write(&path, text).expect("write");
         let err = read_user_cage(&path, &medial(), &RadiusOptions::default()).expect_err(name);
-        assert!(!err.to_string().is_empty());
-        if name == "degenerate.obj" {
-            assert!(matches!(err, CageError::DegenerateFace { face: 0, vertex: 1 }), "{err}");
-        }
+        assert!(variant(&err), "{name}: unexpected error {err:?}");
+        assert!(err.to_string().contains(says), "{name}: '{err}' does not say '{says}'");
+        // Errors of reading the file name it; the face check after reading names face and vertex.
+        assert!(name == "degenerate.obj" || names_file(&err, &path), "{name}: '{err}' does not name the file");
     }
-    let missing = read_user_cage(&dir.join("missing.obj"), &medial(), &RadiusOptions::default());
-    assert!(missing.is_err());
+    let path = dir.join("missing.obj");
+    let err = read_user_cage(&path, &medial(), &RadiusOptions::default()).expect_err("missing");
+    assert!(matches!(&err, CageError::Mesh(MeshError::Io { source, .. }) if source.kind() == std::io::ErrorKind::NotFound), "{err:?}");
+    assert!(names_file(&err, &path), "'{err}' does not name the file");
 }
 
 #[test]
