@@ -104,7 +104,17 @@ force = [10.0, 0.0, 0.0]
     eprintln!("bar union FE: compliance {c:.5}, {} elements", report.cases[0].elements);
     // Springs in series: two 4 x 4 end pieces and the prism between; 10 N over E = 1000.
     let bound = 100.0 / 1000.0 * (1.0 / 16.0 + 0.5 / section) * 2.0 + 100.0 / 1000.0 * 18.0 / section;
-    assert!(c.is_finite() && c > 0.0 && c < 1.5 * bound, "compliance {c} vs 1-D estimate {bound}");
+    // Below: c = max over displacements v of 2 f.v - v.K v, and the linear field v = (s x, 0, 0)
+    // (zero on the clamped wall, in the Tet4 space on any mesh) gives 2 F L s - E_c V s^2 with
+    // the uniaxial-strain modulus E_c = E (1 - nu) / ((1 + nu)(1 - 2 nu)): c >= F^2 L^2 / (E_c V),
+    // V at most 0.5 % above the union's (asserted above). A stiffness or load off by 40 % fails.
+    let (force, length, e, nu) = (10.0, 20.0, 1000.0, 0.3);
+    let e_c = e * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let lower = force * force * length * length / (e_c * 1.005 * expected);
+    // Above: the displacement FE solution is stiffer than the solid, whose end effects (the
+    // shoulders at x = 1 and 19, the clamp) are local: a few per cent over the 1-D estimate,
+    // which already counts 0.5 mm of prism at each end too many. 10 % over it is the margin.
+    assert!(c.is_finite() && c >= lower && c < 1.1 * bound, "compliance {c} vs 1-D estimate {bound}, lower bound {lower}");
 }
 
 /// The plate with two holes as a design space: six planes and the two holes as cylinders of
@@ -488,8 +498,8 @@ fn ge_load_selectors_end_at_the_lug_faces_and_the_boss_tops() {
 /// its extension one radius below the bore (z -4 to 0) would drill the base, which is spared: the
 /// cutter is the cylinder from z 0 to 14 (14 A(cut)), the design space (z -6 to 10) loses 10 A(cut),
 /// and the solid for FE (clipped or with the keep-out cut off) keeps the base whole under the bore
-/// and the bore empty; with the keep-out cut off its volume is the base's 9600 and
-/// 5400 + 4 A(7) - 10 A(cut) of the plate and boss.
+/// and the bore empty; its volume is the base's 9600 and 5400 + 4 A(7) - 10 A(cut) of the plate
+/// and boss (clipped, and what the bodies' outset adds).
 #[test]
 fn a_keep_out_spares_the_given_base_under_its_boss() {
     let (centre, n) = (DVec3::new(20.0, 20.0, 5.0), 48);
@@ -507,10 +517,14 @@ fn a_keep_out_spares_the_given_base_under_its_boss() {
     let expected = 9600.0 + 5400.0 + 4.0 * polygon_area(n, 7.0) - 10.0 * a_cut;
     for clip in [false, true] {
         let fe = part_solid("plate", &plate, &nd.bodies, nd.trim(clip), None).expect("solid");
-        if !clip {
-            let v = fe.solid.signed_volume();
-            assert!((v - expected).abs() < 1e-3, "V {v}, expected {expected}");
-        }
+        // Clipped, the bodies are moved out by at most 2 x 2e-4 of the diagonal (58.8) first
+        // (union.rs, OUTSET): the base's top outside the boss and the boss's wall outside the
+        // plate (1600 - A(7) + 4 P(7) = 1622 mm2) add at most 38.2; nothing is taken away.
+        let v = fe.solid.signed_volume();
+        let outset = 2.0 * 2e-4 * (40.0f64 * 40.0 + 40.0 * 40.0 + 16.0 * 16.0).sqrt();
+        let exposed = 1600.0 - polygon_area(n, 7.0) + 4.0 * 2.0 * n as f64 * 7.0 * (std::f64::consts::PI / n as f64).sin();
+        let over = if clip { 1.05 * outset * exposed } else { 1e-3 };
+        assert!(v - expected > -1e-3 && v - expected < over, "clip {clip}: V {v}, expected {expected} (+ up to {over})");
         let tree = TriangleBvh::new(&fe.solid);
         for d in [DVec3::ZERO, 3.9 * DVec3::X, -3.9 * DVec3::Y] {
             for z in [-3.5, -2.0, -0.5] {

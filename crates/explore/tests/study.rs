@@ -61,7 +61,8 @@ fn unit_mismatch_in_the_fe_model_is_named() {
     common::write_study(&dir, "metre_model.toml", &model);
     let text = GOOD.replace("../../fe_models/cantilever_box.toml", "metre_model.toml");
     let e = load_study(&write_study("units.toml", &text)).unwrap_err().to_string();
-    assert!(e.contains("MPa") || e.contains("unit"), "{e}");
+    // N over m^2 is Pa, not the model's MPa: the message names the file, both units and why.
+    assert!(e.contains("metre_model.toml") && e.contains("stress unit MPa") && e.contains("N/m^2") && e.contains("= Pa"), "{e}");
 }
 
 /// A proposal in metres in a design space in millimetres (a scale mismatch) is an error on load.
