@@ -37,8 +37,28 @@ fn plate_dilates_to_closed_genus_two_solid_with_plate_volume() {
     assert!(lo.z.abs() < 1e-9 && (hi.z - 6.0).abs() < 1e-9, "{lo} {hi}");
 }
 
+/// The analytic Y of tests/data (three 4 x 50 x 30 plates from the z axis, 120 degrees apart;
+/// cases.json: 17792.151 mm3): its section is the 9-gon of the three plates' end corners and
+/// the re-entrant corners between them, 2 / sin 60 degrees from the axis, times the height 30.
+fn y_volume() -> f64 {
+    let (half, length, height) = (2.0, 50.0, 30.0);
+    let mut outline = Vec::new();
+    for k in 0..3 {
+        let phi = (120.0 * k as f64).to_radians();
+        let (along, across) = (glam::DVec2::from_angle(phi), glam::DVec2::from_angle(phi).perp());
+        outline.push(length * along - half * across);
+        outline.push(length * along + half * across);
+        outline.push(half / 60f64.to_radians().sin() * glam::DVec2::from_angle(phi + 60f64.to_radians()));
+    }
+    let area: f64 = (0..outline.len()).map(|i| 0.5 * outline[i].perp_dot(outline[(i + 1) % outline.len()])).sum();
+    area * height
+}
+
 #[test]
 fn y_junction_dilates_to_one_closed_solid() {
+    let expected = y_volume();
+    assert!((expected - 17792.151).abs() < 0.01, "the 9-gon Y {expected} against cases.json");
+    let mut volumes = Vec::new();
     for shape in [RimShape::Semicircle, RimShape::Rectangle] {
         let options = SolidOptions {
             rim_shape: shape,
@@ -47,10 +67,27 @@ fn y_junction_dilates_to_one_closed_solid() {
         let solid = build_solid(&y_cage(), &options).expect("solid");
         assert_closed_oriented(&solid.control);
         assert_eq!(euler(&solid.control), 2, "{shape:?}");
-        let volume = solid.limit_surface().triangulate().signed_volume();
-        eprintln!("y junction {shape:?}: limit volume {volume:.1}");
-        assert!(volume > 0.0);
+        let limit = solid.limit_surface().triangulate();
+        let volume = limit.signed_volume();
+        eprintln!("y junction {shape:?}: limit volume {volume:.1}, analytic {expected:.1}, {:+.2} %", 100.0 * (volume / expected - 1.0));
+        // The rims reach 4/pi r beyond the cage (z 2 to 28, arms to 48 from the axis) at least;
+        // the semicircle's limit passes through its profile, so exactly there.
+        let reach = 2.0 * 4.0 / std::f64::consts::PI;
+        let (lo, hi) = limit.bbox().expect("bbox");
+        assert!(lo.z <= 2.0 - reach + 1e-9 && hi.z >= 28.0 + reach - 1e-9 && hi.x >= 48.0 + reach - 1e-9, "{shape:?}: {lo} {hi}");
+        if shape == RimShape::Semicircle {
+            assert!((lo.z - (2.0 - reach)).abs() < 1e-9 && (hi.z - (28.0 + reach)).abs() < 1e-9, "{lo} {hi}");
+            assert!((hi.x - (48.0 + reach)).abs() < 1e-9, "{hi}");
+        }
+        volumes.push(volume);
     }
+    // Equal-area half-ellipses stand for the plates' square ends: the analytic Y within 3 %, as
+    // the plate (the rims' corners and the junction's re-entrant corners differ by less).
+    assert!((volumes[0] / expected - 1.0).abs() < 0.03, "semicircle: {} vs {expected}", volumes[0]);
+    // The rectangle of the same chord and reach holds the half-ellipse, and is 27 % larger than
+    // the square end (2 (4/pi) r^2 against 2 r^2); the rims (366 mm of rim around 8 mm2 ends)
+    // hold 16 % of the Y: with the rounding's bulge past the profile, less than 15 % over it.
+    assert!(volumes[1] > volumes[0] && volumes[1] > expected && volumes[1] < 1.15 * expected, "rectangle: {} vs {expected}", volumes[1]);
 }
 
 #[test]
