@@ -31,8 +31,12 @@ model = "../../fe_models/cantilever_box.toml"
 pub fn plate_coarse_dir(name: &str) -> PathBuf {
     let dir = repo().join("target").join("study-tests").join(name);
     let model = std::fs::read_to_string(repo().join("fe_models/plate_holes.toml")).unwrap();
-    let coarse = model.replace("element = \"tet10\"", "element = \"tet4\"").replace("target_size = 3.0", "target_size = 6.0");
-    assert!(coarse.contains("tet4") && coarse.contains("6.0"));
+    let (tet10, tet4) = ("element = \"tet10\"", "element = \"tet4\"");
+    let (fine, coarse_size) = ("target_size = 3.0", "target_size = 6.0");
+    // Each line is in the model once: a reworded model fails here instead of running at 3 mm Tet10.
+    assert_eq!((model.matches(tet10).count(), model.matches(fine).count()), (1, 1), "plate_holes.toml: {tet10} and {fine} once each");
+    let coarse = model.replace(tet10, tet4).replace(fine, coarse_size);
+    assert!(coarse.contains(tet4) && coarse.contains(coarse_size) && !coarse.contains("tet10") && !coarse.contains(fine));
     write_study(&dir, "plate_coarse.toml", &coarse);
     dir
 }
