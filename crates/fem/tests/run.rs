@@ -142,7 +142,23 @@ moment = 10000.0
         spread.compliance, remote.compliance, twist.compliance, spread.k_vf
     );
     assert!(rel(remote.compliance, spread.compliance) < 1e-9);
-    assert!(twist.compliance > 0.0);
+    // Saint-Venant torsion of the 10 x 10 bar (beam and pad, one section, clamped at x = 0):
+    // J = 0.1406 a^4, G = E / (2 (1 + nu)), c = T^2 L / (G J). The torque's tractions (about the
+    // pad's centroid line, proportional to r, moment r^2 per area) on the pad's four sides
+    // (4 x 10 x 333.3 per unit traction) and end face (a^4 / 6 = 1666.7) put b = 8/9 of it along
+    // x 90..100 and 1/9 at x = 100: the internal torque falls linearly from T to T / 9 over the
+    // pad, L = 90 + 10 (1 - b + b^2 / 3) = 93.75. Displacement FE is stiffer than the solid,
+    // and the clamp's warping restraint stiffens it further, so a correct solve lies a little
+    // below (up to 2 % above for the end effects of the load's non-Saint-Venant distribution);
+    // quadratic tets converge fast in torsion (the shaft below: within 2 % at four across), so
+    // 3 % for two across. A wrong G (E / (2 (1 - nu)): -46 %), a circle's J (0.0982 a^4:
+    // +43 %), Tet4 at this size, a torque about another line, or one applied all at x = 90
+    // (-4 %) or all at the end (+7 %) falls outside.
+    let (e, nu, side, torque) = (210_000.0, 0.3, 10.0_f64, 10_000.0);
+    let b = 8.0 / 9.0;
+    let length = 90.0 + 10.0 * (1.0 - b + b * b / 3.0);
+    let theory = torque * torque * length / (e / (2.0 * (1.0 + nu)) * 0.1406 * side.powi(4));
+    assert!(twist.compliance > 0.97 * theory && twist.compliance < 1.02 * theory, "twist {} vs {theory}", twist.compliance);
     assert!(
         rel(
             spread.k_vf.unwrap(),
