@@ -519,10 +519,27 @@ fn nothing_left_is_an_error() {
     assert!(check_and_repair(&TriMesh::default(), &RepairOptions::default()).is_err());
 }
 
+/// The unit cube's report as JSON (what the CLI writes): one closed, orientable body of volume 1
+/// with its 8 vertices and 12 faces, nothing welded, dropped or open.
 #[test]
 fn report_is_serializable() {
-    fn serializable<T: serde::Serialize>(_: &T) {}
-    serializable(&repair(&cube(DVec3::ZERO, 1.0)).1);
+    let report = repair(&cube(DVec3::ZERO, 1.0)).1;
+    let json = serde_json::to_value(&report).expect("serializable");
+    assert_eq!((json["input_vertices"].as_u64(), json["input_faces"].as_u64()), (Some(8), Some(12)), "{json}");
+    assert_eq!((json["output_vertices"].as_u64(), json["output_faces"].as_u64()), (Some(8), Some(12)), "{json}");
+    assert_eq!(json["vertices_welded"].as_u64(), Some(0), "{json}");
+    let bodies = json["bodies"].as_array().expect("bodies");
+    assert_eq!(bodies.len(), 1, "{json}");
+    let body = &bodies[0];
+    assert_eq!((body["closed"].as_bool(), body["orientable"].as_bool(), body["dropped"].as_bool()), (Some(true), Some(true), Some(false)), "{body}");
+    assert_eq!((body["vertices"].as_u64(), body["faces"].as_u64()), (Some(8), Some(12)), "{body}");
+    let volume = body["signed_volume"].as_f64().expect("volume");
+    assert!((volume - 1.0).abs() < 1e-12, "{volume}");
+    assert!(body["cavity_in"].is_null(), "{body}");
+    assert_eq!((json["boundary"]["edges"].as_u64(), json["boundary"]["loops"].as_u64()), (Some(0), Some(0)), "{json}");
+    // Round trip: the text parses back to the same value.
+    let text = serde_json::to_string(&report).expect("text");
+    assert_eq!(serde_json::from_str::<serde_json::Value>(&text).expect("parses"), json);
 }
 
 #[test]
