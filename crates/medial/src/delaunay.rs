@@ -6,7 +6,6 @@
 //! ([`crate::medial_surface::select_faces`]).
 
 use glam::DVec3;
-use rayon::prelude::*;
 use medialcad_mesh::sync::TETGEN_LOCK;
 use tritet::Tetgen;
 
@@ -17,32 +16,18 @@ use crate::MedialError;
 /// diagram whose vertices are the medial ball candidates).
 #[derive(Debug, Clone, Default)]
 pub struct Delaunay {
-    /// The tetrahedra as indices of the input points, stored by their smallest point (stable), so
-    /// that the tetrahedra of a sample and of its neighbours lie close in memory: the MAT's passes
-    /// over the cells, which read them in sample order, run 20-30 % faster on a 122k-sample
-    /// SimJEB remesh than in TetGen's output order.
+    /// The tetrahedra as indices of the input points.
     pub tets: Vec<[u32; 4]>,
-    /// The index TetGen gave each tetrahedron. Every choice between tetrahedra follows it (the
-    /// start and key of a Voronoi face's cycle, ties between inner poles), so results do not
-    /// depend on the storage order of `tets`.
-    pub rank: Vec<u32>,
     /// Row `s`: the tetrahedra incident to sample `s`, ascending (the Voronoi vertices of its
     /// cell; empty for dropped duplicates).
     pub incident: Adjacency,
 }
 
 impl Delaunay {
-    /// The tetrahedra `tets` of `n_points` points (in TetGen's order, which becomes their
-    /// [`Delaunay::rank`]), stored by their smallest point, with their incidence; both by
-    /// counting sorts.
+    /// The tetrahedra `tets` of `n_points` points with their incidence, by a counting sort.
     pub fn from_tets(n_points: usize, tets: Vec<[u32; 4]>) -> Self {
-        let (_, rank) = crate::graph::counting_sort(n_points, tets.len(), |t| {
-            let v = tets[t];
-            [(v[0].min(v[1]).min(v[2].min(v[3])), t as u32)]
-        });
-        let tets: Vec<[u32; 4]> = rank.par_iter().with_min_len(4096).map(|&t| tets[t as usize]).collect();
         let incident = Adjacency::from_cells(n_points, &tets);
-        Self { tets, rank, incident }
+        Self { tets, incident }
     }
 }
 
@@ -161,17 +146,5 @@ mod tests {
     #[test]
     fn too_few_points() {
         assert!(matches!(delaunay(&[DVec3::ZERO; 3]), Err(MedialError::TooFewSamples(3))));
-    }
-
-    #[test]
-    fn tetrahedra_are_stored_by_their_smallest_point_and_keep_their_rank() {
-        let tets = vec![[5, 2, 3, 4], [0, 6, 7, 1], [2, 9, 8, 3], [1, 0, 2, 3], [7, 6, 5, 9]];
-        let d = Delaunay::from_tets(10, tets.clone());
-        // Smallest points 2, 0, 2, 0, 5: stored 0, 0, 2, 2, 5, in TetGen's order within each.
-        assert_eq!(d.rank, vec![1, 3, 0, 2, 4]);
-        for (k, &r) in d.rank.iter().enumerate() {
-            assert_eq!(d.tets[k], tets[r as usize]);
-        }
-        assert_eq!(d.incident.neighbours(2), &[1, 2, 3]);
     }
 }

@@ -46,19 +46,17 @@ type Around = (u32, [u32; 2]);
 /// The Voronoi face dual to the Delaunay edge `(a, b)` as a cycle of tetrahedra, pushed onto
 /// `cycle`, if it is a selected face; `around` is scratch space. The tetrahedra around the edge
 /// are those of `a`'s incident row (`incident`: index, vertices, inside) that contain `b`. The
-/// cycle starts at the one of lowest `rank` ([`Delaunay::rank`]), `t`, and leaves it through its
-/// face with `a`, `b` and the first other vertex of `t` (the order of the adjacency walk it
-/// replaces); each step enters a tetrahedron through one of its other vertices and leaves
-/// through the second. The face is selected when every tetrahedron is inside, some vertex sees
-/// `a` and `b` at least at the separation angle (`cos_min`; tested before the walk, over all the
-/// tetrahedra around the edge, which a closed cycle visits) and the cycle closes (the edge is
-/// not on the hull, where the tetrahedra form an open fan). Returns the key `6 rank(t) + e`
-/// (`e`: the edge's index in [`TET_EDGES`] of `t`) of a selected face.
-#[allow(clippy::too_many_arguments)]
+/// cycle starts at the smallest one, `t`, and leaves it through its face with `a`, `b` and the
+/// first other vertex of `t` (the order of the adjacency walk it replaces); each step
+/// enters a tetrahedron through one of its other vertices and leaves through the second. The
+/// face is selected when every tetrahedron is inside, some vertex sees `a` and `b` at least at
+/// the separation angle (`cos_min`; tested before the walk, over all the tetrahedra around the
+/// edge, which a closed cycle visits) and the cycle closes (the edge is not on the hull, where
+/// the tetrahedra form an open fan). Returns the key `6 t + e` (`e`: the edge's index in
+/// [`TET_EDGES`] of `t`) of a selected face.
 fn dual_face(
     incident: &[(u32, [u32; 4], bool)],
     vor: &Voronoi,
-    rank: &[u32],
     points: &[DVec3],
     (a, b): (u32, u32),
     cos_min: f64,
@@ -66,21 +64,19 @@ fn dual_face(
     cycle: &mut Vec<u32>,
 ) -> Option<u64> {
     around.clear();
-    let mut first: Option<(u32, u32, [u32; 4])> = None;
+    let mut first = None;
     for &(t, tet, inside) in incident {
         if tet.contains(&b) {
             if !inside {
                 return None;
             }
-            if first.is_none_or(|(r, _, _)| rank[t as usize] < r) {
-                first = Some((rank[t as usize], t, tet));
-            }
+            first.get_or_insert(tet);
             let mut others = tet.into_iter().filter(|&v| v != a && v != b);
             around.push((t, [others.next()?, others.next()?]));
         }
     }
-    let (t_rank, t, tet) = first?;
-    let mut leave = tet.into_iter().find(|&v| v != a && v != b)?;
+    let &(t, [mut leave, _]) = around.first()?;
+    let tet = first?;
     let (i, j) = {
         let (i, j) = (tet.iter().position(|&v| v == a)?, tet.iter().position(|&v| v == b)?);
         (i.min(j), i.max(j))
@@ -104,7 +100,7 @@ fn dual_face(
         let next = around.iter().find(|&&(s, o)| s != cur && o.contains(&leave));
         let Some(&(next, o)) = next else { break };
         if next == t {
-            return Some(6 * t_rank as u64 + e as u64);
+            return Some(6 * t as u64 + e as u64);
         }
         leave = if o[0] == leave { o[1] } else { o[0] };
         cur = next;
@@ -131,8 +127,8 @@ struct Found {
 /// What [`select_faces`]' one pass over the samples' cells gives.
 #[derive(Debug, Clone, Default)]
 pub struct Selection {
-    /// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by the rank
-    /// ([`Delaunay::rank`]) of their first tetrahedron and then by the edge's index in it.
+    /// The selected Voronoi faces as cycles of tetrahedra (row `f`: face `f`), ordered by their
+    /// smallest tetrahedron and then by the edge's index in it.
     pub cycles: Adjacency,
     /// The Delaunay graph: row `s`, the Delaunay neighbours of sample `s`, ascending (empty for
     /// samples in no tetrahedron); [`Adjacency::cell_neighbours`] of the incidence.
@@ -165,7 +161,7 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
             let start = row_items.len();
             push_cell_neighbours(a, incident.iter().map(|i| &i.1), seen, row_items);
             lens.push(row_items.len() - start);
-            poles.push(crate::poles::inner_pole(row.iter().copied(), vor, &del.rank));
+            poles.push(crate::poles::inner_pole(row.iter().copied(), vor));
             for (_, tet, _) in incident.iter().filter(|i| !i.2) {
                 for &v in tet {
                     outside_edge[v as usize] = a as u32;
@@ -177,7 +173,7 @@ pub fn select_faces(points: &[DVec3], del: &Delaunay, vor: &Voronoi, criteria: &
                     continue;
                 }
                 cycle.clear();
-                if let Some(key) = dual_face(incident, vor, &del.rank, points, (a as u32, b), cos_min, around, cycle) {
+                if let Some(key) = dual_face(incident, vor, points, (a as u32, b), cos_min, around, cycle) {
                     keys.push((key, flat.len() as u32, cycle.len() as u32));
                     flat.extend_from_slice(cycle);
                 }
@@ -307,8 +303,18 @@ mod tests {
         // A twin sample, which TetGen drops: its rows are empty and it has no pole.
         pts.push(pts[7]);
         let del = crate::delaunay::delaunay(&pts).expect("delaunay");
-        // Voronoi vertices inside when the centre is within 0.4 of the cube's centre.
-        let vor = classified(&pts, &del, DVec3::splat(0.5), 0.4);
+        // Voronoi vertices classified by a rule: inside when the centre is within 0.4 of the cube's centre.
+        let (centres, radii): (Vec<DVec3>, Vec<f64>) = del
+            .tets
+            .iter()
+            .map(|t| {
+                let p = t.map(|i| pts[i as usize]);
+                let c = crate::voronoi::circumcentre(p).map_or(p[0], |(c, _)| c);
+                (c, c.distance(p[0]))
+            })
+            .unzip();
+        let class = centres.iter().map(|c| if c.distance(DVec3::splat(0.5)) < 0.4 { VertexClass::Inside } else { VertexClass::Outside }).collect();
+        let vor = Voronoi { centres, radii, class };
         let criteria = FaceCriteria { min_edge_length: 0.0, min_separation_angle: 0.0 };
         let selection = select_faces(&pts, &del, &vor, &criteria);
         let mut tets_of = vec![Vec::new(); pts.len()];
@@ -322,9 +328,9 @@ mod tests {
             graph.sort_unstable();
             graph.dedup();
             assert_eq!(selection.graph.neighbours(s as usize), graph.as_slice(), "graph row {s}");
-            // The farthest inside vertex of the cell; among equal radii the lowest rank.
+            // The farthest inside vertex of the cell; among equal radii the lowest tetrahedron.
             let inside = tets.iter().copied().filter(|&t| vor.class[t as usize] == VertexClass::Inside);
-            let pole = inside.clone().map(|t| vor.radii[t as usize]).reduce(f64::max).and_then(|r| inside.clone().filter(|&t| vor.radii[t as usize] == r).min_by_key(|&t| del.rank[t as usize]));
+            let pole = inside.clone().map(|t| vor.radii[t as usize]).reduce(f64::max).and_then(|r| inside.clone().find(|&t| vor.radii[t as usize] == r));
             assert_eq!(selection.poles[s as usize], pole, "pole of {s}");
         }
         let empty = [7, pts.len() - 1].map(|s| selection.graph.neighbours(s).is_empty() && selection.poles[s].is_none());
@@ -337,46 +343,5 @@ mod tests {
             let shared: Vec<u32> = del.tets[cycle[0] as usize].into_iter().filter(|v| cycle.iter().all(|&t| del.tets[t as usize].contains(v))).collect();
             assert_eq!(shared.len(), 2, "face {f} is dual to one edge");
         }
-    }
-
-    /// Voronoi vertices of `del` classified by a rule: inside when the circumcentre lies within
-    /// `within` of `middle`.
-    fn classified(pts: &[DVec3], del: &Delaunay, middle: DVec3, within: f64) -> Voronoi {
-        let (centres, radii): (Vec<DVec3>, Vec<f64>) = del
-            .tets
-            .iter()
-            .map(|t| {
-                let p = t.map(|i| pts[i as usize]);
-                let c = crate::voronoi::circumcentre(p).map_or(p[0], |(c, _)| c);
-                (c, c.distance(p[0]))
-            })
-            .unzip();
-        let class = centres.iter().map(|c| if c.distance(middle) < within { VertexClass::Inside } else { VertexClass::Outside }).collect();
-        Voronoi { centres, radii, class }
-    }
-
-    #[test]
-    fn the_selection_does_not_depend_on_how_the_tetrahedra_are_stored() {
-        // An integer grid: its cubes' eight corners are cospherical, so faces could start at
-        // any of their tetrahedra and many poles tie (translated cubes give bit-equal radii).
-        let pts: Vec<DVec3> = (0..7 * 7 * 7).map(|i| DVec3::new((i % 7) as f64, ((i / 7) % 7) as f64, (i / 49) as f64)).collect();
-        let del = crate::delaunay::delaunay(&pts).expect("delaunay");
-        // The same tetrahedralization stored in reverse, each tetrahedron keeping its rank.
-        let tets: Vec<[u32; 4]> = del.tets.iter().rev().copied().collect();
-        let rank: Vec<u32> = del.rank.iter().rev().copied().collect();
-        let incident = Adjacency::from_cells(pts.len(), &tets);
-        let reversed = Delaunay { tets, rank, incident };
-        let criteria = FaceCriteria { min_edge_length: 0.0, min_separation_angle: 0.3 };
-        let [a, b] = [&del, &reversed].map(|d| (select_faces(&pts, d, &classified(&pts, d, DVec3::splat(3.0), 2.4), &criteria), d));
-        // Tetrahedra compared by rank: the same faces in the same order, each from the same
-        // start, and the same poles; the graph is the same.
-        let by_rank = |(s, d): &(Selection, &Delaunay)| {
-            let cycles: Vec<Vec<u32>> = (0..s.cycles.len()).map(|f| s.cycles.neighbours(f).iter().map(|&t| d.rank[t as usize]).collect()).collect();
-            let poles: Vec<Option<u32>> = s.poles.iter().map(|p| p.map(|t| d.rank[t as usize])).collect();
-            (cycles, poles, s.graph.clone())
-        };
-        let (ra, rb) = (by_rank(&a), by_rank(&b));
-        assert!(ra.0.len() > 100, "{} faces", ra.0.len());
-        assert!(ra == rb);
     }
 }

@@ -19,13 +19,13 @@ use crate::voronoi::{VertexClass, Voronoi};
 /// vertices `cell` (its incident tetrahedra): the farthest one classified inside
 /// ([`VertexClass::Inside`] already requires the centre to be behind the outward normals of its
 /// samples, so the power crust's side test is implied); `None` when none is inside. Ties go to
-/// the lower [`Delaunay::rank`]. [`crate::medial_surface::select_faces`] finds it for every
-/// sample in its pass over the cells.
-pub fn inner_pole(cell: impl Iterator<Item = u32>, vor: &Voronoi, rank: &[u32]) -> Option<u32> {
+/// the lower tetrahedron index. [`crate::medial_surface::select_faces`] finds it for every sample
+/// in its pass over the cells.
+pub fn inner_pole(cell: impl Iterator<Item = u32>, vor: &Voronoi) -> Option<u32> {
     cell.filter(|&t| vor.class[t as usize] == VertexClass::Inside)
-        .map(|t| (vor.radii[t as usize], rank[t as usize], t))
+        .map(|t| (vor.radii[t as usize], t))
         .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
-        .map(|(_, _, t)| t)
+        .map(|(_, t)| t)
 }
 
 /// The raw pole mesh: vertex i is the inner pole of sample i, faces and edges are those of the
