@@ -1,6 +1,7 @@
-//! The `medialcad` binary end to end: `reconstruct` is deterministic (two runs write the same
-//! files byte for byte, the summary's stage times aside), and bad input fails with a clear error
-//! naming the file, without a panic and without leaving outputs behind.
+//! The `medialcad` binary end to end: `reconstruct` is deterministic (two runs, on one and on
+//! three threads, write the same files byte for byte, the summary's stage times aside), and bad
+//! input fails with a clear error naming the file, without a panic and without leaving outputs
+//! behind.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -22,8 +23,13 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn reconstruct(input: &Path, output: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_medialcad"))
+/// `medialcad -q reconstruct input -o output` on `threads` worker threads (default: rayon's).
+fn reconstruct_on(input: &Path, output: &Path, threads: Option<usize>) -> Output {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_medialcad"));
+    if let Some(n) = threads {
+        command.env("RAYON_NUM_THREADS", n.to_string());
+    }
+    command
         .current_dir(workspace_root())
         .arg("-q")
         .arg("reconstruct")
@@ -56,10 +62,12 @@ fn summary_without_times(bytes: &[u8]) -> serde_json::Value {
 
 #[test]
 fn reconstruct_twice_writes_identical_files() {
+    // On one and on three worker threads: the parallel passes split the work differently, and
+    // the files must not show it (users' machines have other core counts than CI's).
     let dir = scratch("determinism");
     let (a, b) = (dir.join("A"), dir.join("B"));
-    for out in [&a, &b] {
-        let run = reconstruct(Path::new(PLATE), out);
+    for (out, threads) in [(&a, 1), (&b, 3)] {
+        let run = reconstruct_on(Path::new(PLATE), out, Some(threads));
         assert!(run.status.success(), "reconstruct failed: {}", String::from_utf8_lossy(&run.stderr));
     }
     let (fa, fb) = (files(&a), files(&b));
@@ -113,7 +121,7 @@ fn bad_input_fails_cleanly_without_outputs() {
         fs::create_dir_all(&existing).unwrap();
         fs::write(existing.join("earlier.txt"), b"earlier").unwrap();
         for out in [&fresh, &existing] {
-            let run = reconstruct(input, out);
+            let run = reconstruct_on(input, out, None);
             let stderr = String::from_utf8_lossy(&run.stderr);
             assert!(!run.status.success(), "{}: reconstruct succeeded", input.display());
             assert_ne!(run.status.code(), Some(101), "{}: exit code 101 is a panic: {stderr}", input.display());

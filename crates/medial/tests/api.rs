@@ -33,3 +33,19 @@ fn output_is_deterministic() {
     assert_eq!(a.medial, b.medial);
     assert_eq!(a.poles, b.poles);
 }
+
+#[test]
+fn output_does_not_depend_on_the_thread_count() {
+    // Enough samples for several parallel chunks of every pass over the samples (2048 each) and
+    // over the tetrahedra, so that one thread and three split the work differently.
+    let mesh = box_mesh(DVec3::ZERO, DVec3::new(30.0, 20.0, 4.0), 0.4, 0.3);
+    assert!(mesh.positions.len() > 4 * 2048, "{} samples", mesh.positions.len());
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+        pool.install(|| medial_axis(&mesh, &MedialOptions::default(), &NoProgress)).expect("medial axis")
+    };
+    let (one, three) = (run(1), run(3));
+    assert!(!one.medial.faces.is_empty());
+    assert_eq!(one.medial, three.medial);
+    assert_eq!(one.poles, three.poles);
+}
