@@ -23,11 +23,14 @@ fn cantilever_cage() -> (TriMesh, TriMesh, Cage) {
 
 #[test]
 fn the_cantilever_cage_fits_the_face_budget_and_is_all_quads() {
-    let (_, remeshed, cage) = cantilever_cage();
+    let (repaired, remeshed, cage) = cantilever_cage();
     let stats = cage_stats(&cage);
     assert!(stats.faces as f64 <= 0.02 * remeshed.triangles.len() as f64, "{} faces for {} triangles", stats.faces, remeshed.triangles.len());
     assert!(stats.non_quad_faces.is_empty(), "non-quads {:?}", stats.non_quad_faces);
-    assert!(cage.radii.iter().all(|r| *r > 0.0 && r.is_finite()));
+    // The design domain is 4 elements thick: no ball of the slab's mid-surface is thicker.
+    let (lo, hi) = repaired.bbox().expect("bbox");
+    let half_thickness = 0.5 * (hi - lo).min_element();
+    assert!(cage.radii.iter().all(|&r| r > 0.0 && r <= half_thickness + 1e-9), "radii beyond {half_thickness}");
 }
 
 #[test]
