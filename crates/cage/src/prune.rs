@@ -25,11 +25,21 @@
 //! 3.45 / 4.55 -> 3.14 / 4.43 (its pruned balls then lie within 0.5 % of the proposal but at
 //! four spots; the rest is lost by the cage); at 2 % too (2.79 / 4.53); at 1 % 69 and 440 get
 //! worse (440 1.97 -> 2.55 cage to proposal) and 252's kept corner sheets cost it 8.7 %.
+//!
+//! The scale axis also drops a thin member where it meets a thick one, and that can cut a kept
+//! part off: so a dropped region that joins two kept parts of some size is kept
+//! ([`PruneOptions::bridge_min_area`]); spurs, which touch one kept part, go as before. Of the
+//! seven cage cases only 252 has such a region (its lug plates' halves next to the wedge):
+//! 3.14 / 4.43 -> 2.56 / 4.57 (its cage lugs become plates on the wedge instead of rings on
+//! thin legs); the others, the GE bracket and the analytic cases keep their cages.
+
+use std::collections::{BTreeMap, BTreeSet};
 
 use glam::DVec3;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use medialcad_medial::types::edges_with_isolated;
 use medialcad_medial::MedialMesh;
+use medialcad_mesh::union_find::UnionFind;
 use rayon::prelude::*;
 
 /// Parameters of [`prune_medial`].
@@ -47,11 +57,16 @@ pub struct PruneOptions {
     /// [`covered_vertices`] does not apply it. Default 0.03, issue 4's tolerance of the
     /// swept balls: no ball goes whose loss alone would break it.
     pub max_erosion: f64,
+    /// A dropped region (connected over medial edges) that touches two or more kept parts of at
+    /// least this times `(2 r)^2` in area each (`r`: the part's mean radius) joins them and is
+    /// kept (see [`keep_bridges`]; `f64::INFINITY` turns it off). Default 2, the sheets' noise
+    /// limit ([`crate::CageOptions::min_sheet_area`]).
+    pub bridge_min_area: f64,
 }
 
 impl Default for PruneOptions {
     fn default() -> Self {
-        Self { scale: 1.8, tolerance: 0.03, max_erosion: 0.03 }
+        Self { scale: 1.8, tolerance: 0.03, max_erosion: 0.03, bridge_min_area: 2.0 }
     }
 }
 
@@ -64,6 +79,13 @@ impl Default for PruneOptions {
 /// radius `r` (0.41 r for a box edge): of thick parts its far balls stay with the balls that
 /// cover them (one level, not the whole chain), of thin ones and the small bumps of noise it goes.
 pub fn dropped_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
+    let mut dropped = eroded_vertices(medial, options);
+    keep_bridges(medial, &mut dropped, options.bridge_min_area);
+    dropped
+}
+
+/// [`dropped_vertices`] before [`keep_bridges`]: the scale axis with the erosion limit.
+fn eroded_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
     let mut covered = covered_vertices(medial, options);
     let limit = options.max_erosion * ball_diagonal(medial);
     let eroded = reach_beyond(medial, &covered);
@@ -90,6 +112,54 @@ pub fn dropped_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool
         *c &= !k;
     }
     covered
+}
+
+/// Un-drops every region of `dropped` vertices (connected over the medial edges) that touches
+/// two or more kept parts (connected kept vertices) whose kept faces have at least `min_area`
+/// times `(2 r)^2` in area (`r`: their area-weighted mean radius): such a region is a member
+/// joining them, not a spur, which touches one kept part (noise bumps, corner branches). The
+/// scale axis drops a thin member next to a thick one (a ball of radius `r` within
+/// `s (R - r)` of one of radius `R` is covered): SimJEB 252's lug plates (r about 4) lose the
+/// half next to the wedge (R up to 22), and its cage lugs then hang from thin bridges.
+fn keep_bridges(medial: &MedialMesh, dropped: &mut [bool], min_area: f64) {
+    let n = medial.len();
+    let (mut kept, mut gone) = (UnionFind::new(n), UnionFind::new(n));
+    for &[a, b] in &medial.edges {
+        match (dropped[a as usize], dropped[b as usize]) {
+            (false, false) => kept.union(a, b),
+            (true, true) => gone.union(a, b),
+            _ => false,
+        };
+    }
+    // Per kept part (its root): the area of its faces and their radius-weighted area.
+    let c = &medial.centres;
+    let (mut area, mut weighted) = (vec![0.0; n], vec![0.0; n]);
+    for f in medial.faces.iter().filter(|f| f.iter().all(|&v| !dropped[v as usize])) {
+        let a = 0.5 * (c[f[1] as usize] - c[f[0] as usize]).cross(c[f[2] as usize] - c[f[0] as usize]).length();
+        let root = kept.find(f[0]) as usize;
+        area[root] += a;
+        weighted[root] += a * f.iter().map(|&v| medial.radii[v as usize]).sum::<f64>() / 3.0;
+    }
+    let large = |root: usize| area[root] > 0.0 && area[root] >= min_area * (2.0 * weighted[root] / area[root]).powi(2);
+    // Per dropped region (its root): the large kept parts it touches, ascending.
+    let mut touches: BTreeMap<u32, BTreeSet<u32>> = BTreeMap::new();
+    for &[a, b] in &medial.edges {
+        let (d, k) = match (dropped[a as usize], dropped[b as usize]) {
+            (true, false) => (a, b),
+            (false, true) => (b, a),
+            _ => continue,
+        };
+        let part = kept.find(k);
+        if large(part as usize) {
+            touches.entry(gone.find(d)).or_default().insert(part);
+        }
+    }
+    let bridges: BTreeSet<u32> = touches.into_iter().filter(|(_, parts)| parts.len() >= 2).map(|(region, _)| region).collect();
+    for v in 0..n as u32 {
+        if dropped[v as usize] && bridges.contains(&gone.find(v)) {
+            dropped[v as usize] = false;
+        }
+    }
 }
 
 /// Diagonal of the bounding box of the balls (centres plus and minus radii), the shape's.
