@@ -57,10 +57,11 @@ pub struct PruneOptions {
     /// [`covered_vertices`] does not apply it. Default 0.03, issue 4's tolerance of the
     /// swept balls: no ball goes whose loss alone would break it.
     pub max_erosion: f64,
-    /// A dropped region (connected over medial edges) that touches two or more kept parts of at
-    /// least this times `(2 r)^2` in area each (`r`: the part's mean radius) joins them and is
-    /// kept (see [`keep_bridges`]; `f64::INFINITY` turns it off). Default 2, the sheets' noise
-    /// limit ([`crate::CageOptions::min_sheet_area`]).
+    /// A dropped region (connected over medial edges) that touches two or more kept parts, each
+    /// holding a ball the scale axis leaves uncovered and faces of at least this times `(2 r)^2`
+    /// in area (`r`: their area-weighted mean radius; parts without faces never count), joins
+    /// them and is kept whole; `f64::INFINITY` turns it off. Default 2, the sheets' noise limit
+    /// ([`crate::CageOptions::min_sheet_area`]).
     pub bridge_min_area: f64,
 }
 
@@ -78,15 +79,17 @@ impl Default for PruneOptions {
 /// convex edge of wedge angle `2a` reaches `r (1 / sin a - 1)` beyond the sheet's last ball of
 /// radius `r` (0.41 r for a box edge): of thick parts its far balls stay with the balls that
 /// cover them (one level, not the whole chain), of thin ones and the small bumps of noise it goes.
+/// A dropped region that joins two kept parts stays (see [`PruneOptions::bridge_min_area`]).
 pub fn dropped_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
-    let mut dropped = eroded_vertices(medial, options);
-    keep_bridges(medial, &mut dropped, options.bridge_min_area);
+    let covered = covered_vertices(medial, options);
+    let mut dropped = eroded_vertices(medial, &covered, options);
+    keep_bridges(medial, &covered, &mut dropped, options.bridge_min_area);
     dropped
 }
 
-/// [`dropped_vertices`] before [`keep_bridges`]: the scale axis with the erosion limit.
-fn eroded_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
-    let mut covered = covered_vertices(medial, options);
+/// The `covered` vertices (the scale axis) less those the erosion limit keeps.
+fn eroded_vertices(medial: &MedialMesh, covered: &[bool], options: &PruneOptions) -> Vec<bool> {
+    let mut covered = covered.to_vec();
     let limit = options.max_erosion * ball_diagonal(medial);
     let eroded = reach_beyond(medial, &covered);
     let significant: Vec<usize> = (0..medial.len()).filter(|&v| covered[v] && eroded[v] > limit).collect();
@@ -114,49 +117,62 @@ fn eroded_vertices(medial: &MedialMesh, options: &PruneOptions) -> Vec<bool> {
     covered
 }
 
-/// Un-drops every region of `dropped` vertices (connected over the medial edges) that touches
-/// two or more kept parts (connected kept vertices) whose kept faces have at least `min_area`
-/// times `(2 r)^2` in area (`r`: their area-weighted mean radius): such a region is a member
-/// joining them, not a spur, which touches one kept part (noise bumps, corner branches). The
-/// scale axis drops a thin member next to a thick one (a ball of radius `r` within
-/// `s (R - r)` of one of radius `R` is covered): SimJEB 252's lug plates (r about 4) lose the
-/// half next to the wedge (R up to 22), and its cage lugs then hang from thin bridges.
-fn keep_bridges(medial: &MedialMesh, dropped: &mut [bool], min_area: f64) {
+/// Un-drops the dropped vertices of every region between large kept parts that touches two or
+/// more of them. A large part (connected kept vertices) holds a vertex not `covered` by the
+/// scale axis (a piece the erosion limit alone keeps does not count) and faces of at least
+/// `min_area` times `(2 r)^2` in area (`r`: their area-weighted mean radius); a region is
+/// connected over the medial edges through dropped vertices and small kept parts. Such a
+/// region is a member joining two parts, not a spur, which touches one (noise bumps, corner
+/// branches). The scale axis drops a thin member next to a thick one (a
+/// ball of radius `r` within `s (R - r)` of one of radius `R` is covered): SimJEB 252's lug
+/// plates (r about 4) lose the half next to the wedge (R up to 22), and its cage lugs then hang
+/// from thin bridges. The edges are those of the faces and the mesh's own (a `.ma` file may list
+/// fewer).
+fn keep_bridges(medial: &MedialMesh, covered: &[bool], dropped: &mut [bool], min_area: f64) {
     let n = medial.len();
-    let (mut kept, mut gone) = (UnionFind::new(n), UnionFind::new(n));
-    for &[a, b] in &medial.edges {
-        match (dropped[a as usize], dropped[b as usize]) {
-            (false, false) => kept.union(a, b),
-            (true, true) => gone.union(a, b),
-            _ => false,
-        };
+    let edges = edges_with_isolated(&medial.faces, &medial.edges);
+    let mut kept = UnionFind::new(n);
+    for &[a, b] in edges.iter().filter(|[a, b]| !dropped[*a as usize] && !dropped[*b as usize]) {
+        kept.union(a, b);
     }
-    // Per kept part (its root): the area of its faces and their radius-weighted area.
+    // Per kept part (its root): the area of its faces, their radius-weighted area, and whether
+    // it holds an uncovered ball.
     let c = &medial.centres;
-    let (mut area, mut weighted) = (vec![0.0; n], vec![0.0; n]);
+    let (mut area, mut weighted, mut uncovered) = (vec![0.0; n], vec![0.0; n], vec![false; n]);
     for f in medial.faces.iter().filter(|f| f.iter().all(|&v| !dropped[v as usize])) {
         let a = 0.5 * (c[f[1] as usize] - c[f[0] as usize]).cross(c[f[2] as usize] - c[f[0] as usize]).length();
         let root = kept.find(f[0]) as usize;
         area[root] += a;
         weighted[root] += a * f.iter().map(|&v| medial.radii[v as usize]).sum::<f64>() / 3.0;
     }
-    let large = |root: usize| area[root] > 0.0 && area[root] >= min_area * (2.0 * weighted[root] / area[root]).powi(2);
-    // Per dropped region (its root): the large kept parts it touches, ascending.
+    for v in (0..n).filter(|&v| !covered[v]) {
+        uncovered[kept.find(v as u32) as usize] = true;
+    }
+    let large: Vec<bool> = (0..n as u32)
+        .map(|v| {
+            let root = kept.find(v) as usize;
+            !dropped[v as usize] && uncovered[root] && area[root] > 0.0 && area[root] >= min_area * (2.0 * weighted[root] / area[root]).powi(2)
+        })
+        .collect();
+    // The regions between the large parts: dropped vertices and small kept parts (a piece the
+    // erosion limit keeps halfway along a member), connected over the edges.
+    let mut between = UnionFind::new(n);
+    for &[a, b] in edges.iter().filter(|[a, b]| !large[*a as usize] && !large[*b as usize]) {
+        between.union(a, b);
+    }
+    // Per region (its root): the large parts it touches, ascending.
     let mut touches: BTreeMap<u32, BTreeSet<u32>> = BTreeMap::new();
-    for &[a, b] in &medial.edges {
-        let (d, k) = match (dropped[a as usize], dropped[b as usize]) {
-            (true, false) => (a, b),
-            (false, true) => (b, a),
+    for &[a, b] in &edges {
+        let (r, k) = match (large[a as usize], large[b as usize]) {
+            (false, true) => (a, b),
+            (true, false) => (b, a),
             _ => continue,
         };
-        let part = kept.find(k);
-        if large(part as usize) {
-            touches.entry(gone.find(d)).or_default().insert(part);
-        }
+        touches.entry(between.find(r)).or_default().insert(kept.find(k));
     }
     let bridges: BTreeSet<u32> = touches.into_iter().filter(|(_, parts)| parts.len() >= 2).map(|(region, _)| region).collect();
     for v in 0..n as u32 {
-        if dropped[v as usize] && bridges.contains(&gone.find(v)) {
+        if dropped[v as usize] && bridges.contains(&between.find(v)) {
             dropped[v as usize] = false;
         }
     }

@@ -49,10 +49,13 @@ fn thick_box_keeps_its_edges_thin_plate_does_not() {
     let size = DVec3::new(160.0, 160.0, 60.0);
     let medial = box_medial(size, 4.0);
     let (r, limit) = (30.0, 0.03 * size.length());
-    let scale_only = PruneOptions { max_erosion: f64::INFINITY, ..Default::default() };
+    let scale_only = PruneOptions { max_erosion: f64::INFINITY, bridge_min_area: f64::INFINITY, ..Default::default() };
     let gap_scale_only = edge_gap(&prune_medial(&medial, &scale_only), size);
     let gap_unpruned = edge_gap(&medial, size);
-    let gap = edge_gap(&prune_medial(&medial, &PruneOptions::default()), size);
+    let pruned = prune_medial(&medial, &PruneOptions::default());
+    let gap = edge_gap(&pruned, size);
+    // A box has no member between two kept parts: its corner branches stay spurs.
+    assert_eq!(pruned, prune_medial(&medial, &PruneOptions { bridge_min_area: f64::INFINITY, ..Default::default() }));
     eprintln!("thick box: edges {gap:.2} from the kept balls (scale axis alone {gap_scale_only:.2}, unpruned {gap_unpruned:.2}), limit {limit:.2}");
     assert!(gap_scale_only > 0.3 * r, "scale axis alone: edges {gap_scale_only} from the balls");
     assert!(gap <= limit + gap_unpruned, "edges {gap} from the kept balls");
