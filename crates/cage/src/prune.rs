@@ -123,11 +123,10 @@ fn eroded_vertices(medial: &MedialMesh, covered: &[bool], options: &PruneOptions
 /// `min_area` times `(2 r)^2` in area (`r`: their area-weighted mean radius); a region is
 /// connected over the medial edges through dropped vertices and small kept parts. Such a
 /// region is a member joining two parts, not a spur, which touches one (noise bumps, corner
-/// branches). The scale axis drops a thin member next to a thick one (a
-/// ball of radius `r` within `s (R - r)` of one of radius `R` is covered): SimJEB 252's lug
-/// plates (r about 4) lose the half next to the wedge (R up to 22), and its cage lugs then hang
-/// from thin bridges. The edges are those of the faces and the mesh's own (a `.ma` file may list
-/// fewer).
+/// branches). The scale axis drops a thin member next to a thick one (a ball of radius `r`
+/// within `s (R - r)` of one of radius `R` is covered): SimJEB 252's lug plates (r about 4) lose
+/// the half next to the wedge (R up to 22), and its cage lugs then hang from thin bridges. The
+/// edges are those of the faces and the mesh's own (a `.ma` file may list fewer).
 fn keep_bridges(medial: &MedialMesh, covered: &[bool], dropped: &mut [bool], min_area: f64) {
     let n = medial.len();
     let edges = edges_with_isolated(&medial.faces, &medial.edges);
