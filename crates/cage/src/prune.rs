@@ -61,7 +61,8 @@ pub struct PruneOptions {
     /// holding a ball the scale axis leaves uncovered and faces of at least this times `(2 r)^2`
     /// in area (`r`: their area-weighted mean radius; parts without faces never count), joins
     /// them and is kept whole; `f64::INFINITY` turns it off. Default 2, the sheets' noise limit
-    /// ([`crate::CageOptions::min_sheet_area`]).
+    /// ([`crate::CageOptions::min_sheet_area`]). Every cage case, the GE bracket and SimJEB 252's
+    /// study remesh give the same cages from 0.5 to 4; at 8 252's lug tops no longer count.
     pub bridge_min_area: f64,
 }
 
