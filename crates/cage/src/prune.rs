@@ -42,6 +42,8 @@ use medialcad_medial::MedialMesh;
 use medialcad_mesh::union_find::UnionFind;
 use rayon::prelude::*;
 
+use crate::sheets::{sheet_sized, triangle_area};
+
 /// Parameters of [`prune_medial`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct PruneOptions {
@@ -137,10 +139,9 @@ fn keep_bridges(medial: &MedialMesh, covered: &[bool], dropped: &mut [bool], min
     }
     // Per kept part (its root): the area of its faces, their radius-weighted area, and whether
     // it holds an uncovered ball.
-    let c = &medial.centres;
     let (mut area, mut weighted, mut uncovered) = (vec![0.0; n], vec![0.0; n], vec![false; n]);
     for f in medial.faces.iter().filter(|f| f.iter().all(|&v| !dropped[v as usize])) {
-        let a = 0.5 * (c[f[1] as usize] - c[f[0] as usize]).cross(c[f[2] as usize] - c[f[0] as usize]).length();
+        let a = triangle_area(&medial.centres, f);
         let root = kept.find(f[0]) as usize;
         area[root] += a;
         weighted[root] += a * f.iter().map(|&v| medial.radii[v as usize]).sum::<f64>() / 3.0;
@@ -151,7 +152,7 @@ fn keep_bridges(medial: &MedialMesh, covered: &[bool], dropped: &mut [bool], min
     let large: Vec<bool> = (0..n as u32)
         .map(|v| {
             let root = kept.find(v) as usize;
-            !dropped[v as usize] && uncovered[root] && area[root] > 0.0 && area[root] >= min_area * (2.0 * weighted[root] / area[root]).powi(2)
+            !dropped[v as usize] && uncovered[root] && area[root] > 0.0 && sheet_sized(area[root], weighted[root] / area[root], min_area)
         })
         .collect();
     // The regions between the large parts: dropped vertices and small kept parts (a piece the

@@ -55,9 +55,21 @@ pub struct Link {
 /// so through other linked sheets). A plate cut into fragments by steep features (counterbore
 /// steps, bolt walls) keeps the fragments next to its large sheets; an isolated patch of that
 /// size (a node of a truss of bars) is dropped as before.
+/// Area of the medial triangle `f` over `centres`.
+pub(crate) fn triangle_area(centres: &[DVec3], f: &[u32; 3]) -> f64 {
+    let c = |k: usize| centres[f[k] as usize];
+    0.5 * (c(1) - c(0)).cross(c(2) - c(0)).length()
+}
+
+/// Whether a piece of medial surface of `area` and area-weighted mean radius `r` is at least
+/// `factor (2 r)^2`: the noise limit of sheets, also the size of the parts the pruning's
+/// bridges join ([`crate::prune::PruneOptions::bridge_min_area`]).
+pub(crate) fn sheet_sized(area: f64, r: f64, factor: f64) -> bool {
+    area >= factor * (2.0 * r).powi(2)
+}
+
 pub fn segment_sheets_linked(medial: &MedialMesh, min_area_factor: f64, link: Link, max_fold: f64, max_cone: f64) -> Segmentation {
-    let c = &medial.centres;
-    let area_of = |f: &[u32; 3]| 0.5 * (c[f[1] as usize] - c[f[0] as usize]).cross(c[f[2] as usize] - c[f[0] as usize]).length();
+    let area_of = |f: &[u32; 3]| triangle_area(&medial.centres, f);
     let mut active: Vec<bool> = medial.faces.iter().map(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2] && area_of(f) > 0.0).collect();
     loop {
         let (groups, flaps) = components(medial, &active, max_fold, max_cone);
@@ -78,7 +90,7 @@ pub fn segment_sheets_linked(medial: &MedialMesh, min_area_factor: f64, link: Li
                 (area, mean_radius)
             })
             .collect();
-        let above = |factor: f64| sizes.iter().map(|&(area, r)| area >= factor * (2.0 * r).powi(2)).collect::<Vec<bool>>();
+        let above = |factor: f64| sizes.iter().map(|&(area, r)| sheet_sized(area, r, factor)).collect::<Vec<bool>>();
         let keep = linked(medial, &groups, &sizes, above(min_area_factor), &above(link.area_factor), link.reach);
         let mut sheets = Vec::new();
         for ((faces, (area, mean_radius)), kept) in groups.into_iter().zip(sizes).zip(keep) {
