@@ -249,6 +249,7 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
         sheet_cage = finish(with_tubes(pruned, &kept, path.mesh, path.groups, edge, lone, options))?;
         if let Some(cage) = &mut sheet_cage {
             cage.filled_holes = path.filled_holes;
+            cage.tubed_sheets = path.tubed;
         }
         let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
         match budget {

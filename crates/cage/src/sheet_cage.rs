@@ -19,7 +19,7 @@ use crate::polyline::{corners, fair, length, resample_keeping};
 use crate::quads::mesh_domain;
 use crate::settle::LocalPlanes;
 use crate::sheets::{mean_normal, Segmentation, Sheet};
-use crate::types::FilledHole;
+use crate::types::{FilledHole, TubedSheet};
 use crate::CageError;
 
 /// Faces of a quad mesh per unit area, times the squared edge length: a triangle of side `2 L`
@@ -125,17 +125,19 @@ fn curve_vertices(curves: &Curves, points: &[DVec3], ends: Option<[u32; 2]>, n: 
         .collect()
 }
 
-/// The sheets' quads: mesh, vertex groups, the sheets that could not be meshed and the hole
-/// loops meshed over.
+/// The sheets' quads: mesh, vertex groups, the sheets that could not be meshed (their indices,
+/// and what the cage reports of them) and the hole loops meshed over.
 pub(crate) struct Assembled {
     pub mesh: PolyMesh,
     pub groups: Vec<u32>,
     pub failed: Vec<usize>,
+    pub tubed: Vec<TubedSheet>,
     pub filled_holes: Vec<FilledHole>,
 }
 
 /// Builds every sheet's quads at quad edge length `edge`, one group per meshed sheet; a sheet
-/// whose loops cannot be triangulated in its mean plane is left to the tubes.
+/// whose loops cannot be triangulated in its mean plane is left to the tubes, and reported
+/// ([`TubedSheet`]).
 fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64, options: &CageOptions, progress: &dyn Progress) -> Assembled {
     let mut out = Vertices::default();
     let mut chain_ids: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
@@ -143,6 +145,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
     let mut faces = Vec::new();
     let mut face_group = Vec::new();
     let mut failed = Vec::new();
+    let mut tubed = Vec::new();
     let mut filled_holes = Vec::new();
     let mut names: Vec<String> = Vec::new();
     for (s, sheet) in seg.sheets.iter().enumerate() {
@@ -216,10 +219,17 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
                 filled_holes.extend(holes.into_iter().map(|(centre, area)| FilledHole { group: name.clone(), centre: centre.to_array(), area }));
                 names.push(name);
             }
-            Err(_) => {
+            Err(e) => {
                 out.rollback(mark);
                 chain_ids = marked_chains;
                 failed.push(s);
+                let corners: DVec3 = sheet.triangles.iter().flatten().map(|&v| medial.centres[v as usize]).sum();
+                let centre = corners / (3 * sheet.triangles.len()).max(1) as f64;
+                let reason = match e {
+                    CageError::SheetMeshing { reason, .. } => reason,
+                    other => other.to_string(),
+                };
+                tubed.push(TubedSheet { sheet: s, area: sheet.area, mean_radius: sheet.mean_radius, centre: centre.to_array(), reason });
             }
         }
         progress.advance(1);
@@ -230,7 +240,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
         group_names: names,
         face_group,
     };
-    Assembled { mesh, groups: out.groups, failed, filled_holes }
+    Assembled { mesh, groups: out.groups, failed, tubed, filled_holes }
 }
 
 /// The sheet's loops without noise holes: the loop of largest vector area always stays, other

@@ -39,6 +39,10 @@ pub struct CageStats {
     /// there is none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub thin_flaps: Vec<crate::types::ThinFlap>,
+    /// Sheets covered by tube strips (see [`crate::types::TubedSheet`]; not written when there
+    /// is none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub tubed_sheets: Vec<crate::types::TubedSheet>,
 }
 
 /// The figures of `cage`.
@@ -64,6 +68,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
         thin_flaps: cage.thin_flaps.clone(),
+        tubed_sheets: cage.tubed_sheets.clone(),
     }
 }
 
@@ -102,6 +107,12 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
         notes.push(format!(
             "the slab cage leaves out {count} flap(s) of thin material (volume {total:.2} in all; the largest {:.2}, at most {:.2} thick, reaching {:.2} beyond the sheet, about [{:.2}, {:.2}, {:.2}]): the reconstruction drops them",
             f.volume, f.max_thickness, f.reach, f.centre[0], f.centre[1], f.centre[2]
+        ));
+    }
+    for t in &cage.tubed_sheets {
+        notes.push(format!(
+            "medial sheet {} (area {:.1}, mean radius {:.2}, about [{:.2}, {:.2}, {:.2}]) could not be quad-meshed ({}): tube strips cover it, so the reconstruction is weaker there than the proposal (a user-made cage can replace them)",
+            t.sheet, t.area, t.mean_radius, t.centre[0], t.centre[1], t.centre[2], t.reason
         ));
     }
     notes

@@ -392,6 +392,15 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
         summary.worst_crease_angle_deg,
         summary.self_intersection_pairs
     );
+    let tubed = &summary.cage.tubed_sheets;
+    if !tubed.is_empty() {
+        let _ = writeln!(
+            md,
+            "\nThe cage covers {} medial sheet(s) ({:.0} in area) with tube strips, where it could not quad-mesh them: the reconstruction is weaker there than the proposal (listed under cage.tubed_sheets in reconstruction/summary.json).",
+            tubed.len(),
+            tubed.iter().map(|t| t.area).sum::<f64>()
+        );
+    }
     md
 }
 
