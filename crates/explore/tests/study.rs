@@ -85,11 +85,19 @@ fn load_selector_that_selects_nothing_is_named() {
     assert!(e.contains("free_end") && e.contains("tip_down") && e.contains("selects no face"), "{e}");
 }
 
-/// Every shipped study file loads (files, FE model, units, selectors).
+/// Every shipped reconstruction study file loads (files, FE model, units, selectors): each
+/// `studies/*.toml` with a `[proposal]` table (the others are topology-optimization studies,
+/// crates/topopt).
 #[test]
 fn shipped_studies_load() {
     let dir = common::repo().join("studies");
-    for name in ["plate_holes.toml", "plate_holes_optimize.toml", "ge_bracket.toml", "simjeb_252.toml"] {
-        load_study(&dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut names: Vec<std::path::PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
+    names.sort();
+    let mut loaded = 0;
+    for path in names.iter().filter(|p| std::fs::read_to_string(p).unwrap().lines().any(|l| l.trim() == "[proposal]")) {
+        load_study(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        loaded += 1;
     }
+    // The cantilever, plate, GE bracket and SimJEB studies.
+    assert!(loaded >= 11, "{loaded} of {} study files loaded", names.len());
 }
