@@ -1,9 +1,10 @@
 //! Acceptance figures of issue 4 on real topology-optimization results: for each proposal (the
 //! bundled top3d cantilever and SimJEB designs, or the files given), repair, remesh and MAT at
 //! the CLI defaults, the automatic cage, its face count against the remeshed triangles and the
-//! two directions of the swept-ball Hausdorff distance as fractions of the bbox diagonal, the
-//! sheets left to tube strips (a structural loss the ball distances do not see; and,
-//! printed, where each is found and the cage's notes: holes meshed over, rim vertices moved).
+//! two directions of the swept-ball Hausdorff distance as fractions of the bbox diagonal, and the
+//! sheets the quad meshing failed on (a structural loss the ball distances do not see). It also
+//! prints where each distance is found and the cage's notes (holes meshed over, rim vertices
+//! moved, sheets not meshed).
 //! Writes `reports/cage_acceptance.csv`. Run: `cargo run --release -p medialcad-cage --example
 //! cage_report [FILE...]`.
 
@@ -24,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         inputs.push(root.join("tests/data/cantilever_top3d/cantilever_60x4x20.stl"));
         inputs.extend(["30", "40", "69", "252", "440", "631"].map(|d| root.join(format!("tests/data/simjeb/{d}.obj"))));
     }
-    let mut csv = String::from("case,remeshed_triangles,faces,face_fraction,quads,groups,junction_edges,cage_intersections,components,tubed_sheets,cage_to_proposal,proposal_to_cage,cage_s,hausdorff_s\n");
+    let mut csv = String::from("case,remeshed_triangles,faces,face_fraction,quads,groups,junction_edges,cage_intersections,components,unmeshed_sheets,cage_to_proposal,proposal_to_cage,cage_s,hausdorff_s\n");
     for path in &inputs {
         let name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let raw = read_tri_mesh(path)?;
@@ -56,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             stats.junction_edges,
             stats.face_intersections,
             stats.components,
-            stats.tubed_sheets.len(),
+            stats.unmeshed_sheets.len(),
             d.cage_to_proposal.max / diagonal,
             d.proposal_to_cage.max / diagonal,
         );

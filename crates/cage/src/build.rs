@@ -63,7 +63,7 @@ use crate::radii::{map_radii, RadiusOptions};
 use crate::sheet_cage::sheet_quads;
 use crate::sheets::{segment_sheets, segment_sheets_linked, Link, Segmentation};
 use crate::tubes::{least_variance_direction, skeleton, strips};
-use crate::types::RimHint;
+use crate::types::{RimHint, UnmeshedSheet};
 use crate::{Cage, CageError};
 
 /// How large the cage is.
@@ -249,7 +249,7 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
         sheet_cage = finish(with_tubes(pruned, &kept, path.mesh, path.groups, edge, lone, options))?;
         if let Some(cage) = &mut sheet_cage {
             cage.filled_holes = path.filled_holes;
-            cage.tubed_sheets = path.tubed;
+            cage.unmeshed_sheets = path.unmeshed;
         }
         let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
         match budget {
@@ -335,6 +335,8 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
         return Ok(None);
     }
     let (mut mesh, mut groups, filled_holes) = (path.mesh, path.groups, path.filled_holes);
+    // The slab path has no tube strips: a sheet it cannot mesh is left out.
+    let unmeshed = path.unmeshed.into_iter().map(|u| UnmeshedSheet { strips: false, ..u }).collect();
     let rim_moves = untangle(&mut mesh, normal);
     remove_doublets(&mut mesh, &mut groups);
     let mut cage = map_radii(mesh, groups, &mid, &options.radius)?;
@@ -343,6 +345,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
     cage.filled_holes = filled_holes;
     cage.rim_moves = rim_moves;
     cage.thin_flaps = thin_flaps;
+    cage.unmeshed_sheets = unmeshed;
     Ok(Some(cage))
 }
 

@@ -23,8 +23,6 @@ pub enum CageError {
     Write { path: PathBuf, source: std::io::Error },
     #[error("invalid option: {0}")]
     InvalidOption(String),
-    #[error("cannot quad-mesh sheet {sheet}: {reason}")]
-    SheetMeshing { sheet: usize, reason: String },
     #[error("no medial sheet is left to build a cage on: {0}")]
     NoSheet(String),
 }

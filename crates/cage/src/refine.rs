@@ -60,6 +60,6 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
         thin_flaps: cage.thin_flaps.clone(),
-        tubed_sheets: cage.tubed_sheets.clone(),
+        unmeshed_sheets: cage.unmeshed_sheets.clone(),
     }
 }

@@ -19,7 +19,7 @@ use crate::polyline::{corners, fair, length, resample_keeping};
 use crate::quads::mesh_domain;
 use crate::settle::LocalPlanes;
 use crate::sheets::{mean_normal, Segmentation, Sheet};
-use crate::types::{FilledHole, TubedSheet};
+use crate::types::{FilledHole, UnmeshedSheet};
 use crate::CageError;
 
 /// Faces of a quad mesh per unit area, times the squared edge length: a triangle of side `2 L`
@@ -125,19 +125,19 @@ fn curve_vertices(curves: &Curves, points: &[DVec3], ends: Option<[u32; 2]>, n: 
         .collect()
 }
 
-/// The sheets' quads: mesh, vertex groups, the sheets that could not be meshed (their indices,
-/// and what the cage reports of them) and the hole loops meshed over.
+/// The sheets' quads: mesh, vertex groups, the sheets that could not be meshed (their indices in
+/// the segmentation, and what the cage reports of them) and the hole loops meshed over.
 pub(crate) struct Assembled {
     pub mesh: PolyMesh,
     pub groups: Vec<u32>,
     pub failed: Vec<usize>,
-    pub tubed: Vec<TubedSheet>,
+    pub unmeshed: Vec<UnmeshedSheet>,
     pub filled_holes: Vec<FilledHole>,
 }
 
 /// Builds every sheet's quads at quad edge length `edge`, one group per meshed sheet; a sheet
 /// whose loops cannot be triangulated in its mean plane is left to the tubes, and reported
-/// ([`TubedSheet`]).
+/// ([`UnmeshedSheet`]).
 fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64, options: &CageOptions, progress: &dyn Progress) -> Assembled {
     let mut out = Vertices::default();
     let mut chain_ids: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
@@ -145,7 +145,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
     let mut faces = Vec::new();
     let mut face_group = Vec::new();
     let mut failed = Vec::new();
-    let mut tubed = Vec::new();
+    let mut unmeshed = Vec::new();
     let mut filled_holes = Vec::new();
     let mut names: Vec<String> = Vec::new();
     for (s, sheet) in seg.sheets.iter().enumerate() {
@@ -219,17 +219,11 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
                 filled_holes.extend(holes.into_iter().map(|(centre, area)| FilledHole { group: name.clone(), centre: centre.to_array(), area }));
                 names.push(name);
             }
-            Err(e) => {
+            Err(reason) => {
                 out.rollback(mark);
                 chain_ids = marked_chains;
                 failed.push(s);
-                let corners: DVec3 = sheet.triangles.iter().flatten().map(|&v| medial.centres[v as usize]).sum();
-                let centre = corners / (3 * sheet.triangles.len()).max(1) as f64;
-                let reason = match e {
-                    CageError::SheetMeshing { reason, .. } => reason,
-                    other => other.to_string(),
-                };
-                tubed.push(TubedSheet { sheet: s, area: sheet.area, mean_radius: sheet.mean_radius, centre: centre.to_array(), reason });
+                unmeshed.push(UnmeshedSheet { area: sheet.area, mean_radius: sheet.mean_radius, centre: corner_mean(medial, sheet).to_array(), reason: reason.to_string(), strips: true });
             }
         }
         progress.advance(1);
@@ -240,7 +234,13 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
         group_names: names,
         face_group,
     };
-    Assembled { mesh, groups: out.groups, failed, tubed, filled_holes }
+    Assembled { mesh, groups: out.groups, failed, unmeshed, filled_holes }
+}
+
+/// The mean of the corners of `sheet`'s triangles (each corner once per triangle).
+fn corner_mean(medial: &MedialMesh, sheet: &Sheet) -> DVec3 {
+    let sum: DVec3 = sheet.triangles.iter().flatten().map(|&v| medial.centres[v as usize]).sum();
+    sum / (3 * sheet.triangles.len()).max(1) as f64
 }
 
 /// The sheet's loops without noise holes: the loop of largest vector area always stays, other
@@ -261,16 +261,16 @@ fn kept_loops<'a>(sheet: &Sheet, loops: &'a [Vec<Piece>], min_hole_area: f64) ->
 
 /// Quad-meshes one sheet inside its fine loops (cage vertex ids; even positions are the coarse
 /// points; the `shared` ids stay on them) in the sheet's mean plane and lifts new vertices onto
-/// the sheet; returns the quads and the hole loops meshed over (centroid, area in the plane).
+/// the sheet; returns the quads and the hole loops meshed over (centroid, area in the plane), or
+/// why the sheet cannot be meshed.
 #[allow(clippy::type_complexity)]
-fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), CageError> {
-    let fail = |why: &str| CageError::SheetMeshing { sheet: s as usize, reason: why.to_string() };
+fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), &'static str> {
+    let fail = |why: &'static str| why;
     let normal = mean_normal(&medial.centres, &sheet.triangles);
     if normal == DVec3::ZERO {
         return Err(fail("the sheet has no area"));
     }
-    let verts: Vec<DVec3> = sheet.triangles.iter().flatten().map(|&v| medial.centres[v as usize]).collect();
-    let origin = verts.iter().sum::<DVec3>() / verts.len() as f64;
+    let origin = corner_mean(medial, sheet);
     let e1 = normal.any_orthonormal_vector();
     let e2 = normal.cross(e1);
     let to_2d = |p: DVec3| DVec2::new((p - origin).dot(e1), (p - origin).dot(e2));

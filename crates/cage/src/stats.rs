@@ -39,10 +39,10 @@ pub struct CageStats {
     /// there is none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub thin_flaps: Vec<crate::types::ThinFlap>,
-    /// Sheets covered by tube strips (see [`crate::types::TubedSheet`]; not written when there
-    /// is none).
+    /// Sheets the quad meshing failed on (see [`crate::types::UnmeshedSheet`]; not written when
+    /// there is none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub tubed_sheets: Vec<crate::types::TubedSheet>,
+    pub unmeshed_sheets: Vec<crate::types::UnmeshedSheet>,
 }
 
 /// The figures of `cage`.
@@ -68,7 +68,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         filled_holes: cage.filled_holes.clone(),
         rim_moves: cage.rim_moves.clone(),
         thin_flaps: cage.thin_flaps.clone(),
-        tubed_sheets: cage.tubed_sheets.clone(),
+        unmeshed_sheets: cage.unmeshed_sheets.clone(),
     }
 }
 
@@ -109,10 +109,11 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
             f.volume, f.max_thickness, f.reach, f.centre[0], f.centre[1], f.centre[2]
         ));
     }
-    for t in &cage.tubed_sheets {
+    for t in &cage.unmeshed_sheets {
+        let fate = if t.strips { "tube strips cover its balls instead" } else { "it is left out" };
         notes.push(format!(
-            "medial sheet {} (area {:.1}, mean radius {:.2}, about [{:.2}, {:.2}, {:.2}]) could not be quad-meshed ({}): tube strips cover it, so the reconstruction is weaker there than the proposal (a user-made cage can replace them)",
-            t.sheet, t.area, t.mean_radius, t.centre[0], t.centre[1], t.centre[2], t.reason
+            "a medial sheet (area {:.1}, mean radius {:.2}, about [{:.2}, {:.2}, {:.2}]) could not be quad-meshed ({}): {fate}, so the reconstruction may be weaker there than the proposal (a user-made cage can replace it)",
+            t.area, t.mean_radius, t.centre[0], t.centre[1], t.centre[2], t.reason
         ));
     }
     notes

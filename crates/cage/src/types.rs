@@ -10,8 +10,8 @@ use medialcad_mesh::PolyMesh;
 /// (the radius group a vertex belongs to, for editing and optimization); `rim_hints` names the
 /// groups whose rims the cage stage sets (see [`RimHint`]); `filled_holes` lists the holes of
 /// the medial sheets that the cage covers (see [`FilledHole`]), `rim_moves` the rim vertices
-/// moved off the outline, `thin_flaps` the material a slab cage leaves out, `tubed_sheets` the
-/// sheets left to tube strips.
+/// moved off the outline, `thin_flaps` the material a slab cage leaves out, `unmeshed_sheets`
+/// the sheets the quad meshing failed on.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Cage {
     pub mesh: PolyMesh,
@@ -24,17 +24,16 @@ pub struct Cage {
     pub rim_moves: Vec<RimMove>,
     /// Flaps of thin material the slab mid-surface leaves out ([`crate::slab`]).
     pub thin_flaps: Vec<ThinFlap>,
-    /// Sheets the sheet path could not quad-mesh, covered by tube strips instead.
-    pub tubed_sheets: Vec<TubedSheet>,
+    /// Sheets the quad meshing failed on (see [`UnmeshedSheet`]).
+    pub unmeshed_sheets: Vec<UnmeshedSheet>,
 }
 
-/// A medial sheet that the sheet path could not quad-mesh in its mean plane (its loops overlap
-/// there, or pass a vertex twice): its balls are covered by tube strips, narrow members where
-/// the proposal has a plate, so the reconstruction is weaker there than the proposal.
+/// A medial sheet that the sheet path could not quad-mesh in its mean plane (no area, loops that
+/// overlap there or pass a vertex twice). On the medial path tube strips cover its balls away
+/// from the other sheets: narrow members where the proposal has a plate, so the reconstruction
+/// may be weaker there. A slab's mid-surface sheet that fails is left out.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct TubedSheet {
-    /// The sheet's index in the segmentation (sheets by decreasing area; not a cage group).
-    pub sheet: usize,
+pub struct UnmeshedSheet {
     /// Its medial area.
     pub area: f64,
     /// Its area-weighted mean radius.
@@ -43,6 +42,8 @@ pub struct TubedSheet {
     pub centre: [f64; 3],
     /// Why its quad meshing failed.
     pub reason: String,
+    /// Whether tube strips cover it (the medial path) or it is left out (a slab's mid-surface).
+    pub strips: bool,
 }
 
 /// Material of a slab that its mid-surface leaves out (rays with less material than

@@ -353,7 +353,8 @@ fn write_table_csv(path: &Path, rows: &[TableRow]) -> Result<(), ExploreError> {
     write_text(path, &text)
 }
 
-/// The Markdown table in the layout of the paper's Fig. 12.
+/// The Markdown table in the layout of the paper's Fig. 12, with a line on the reconstruction
+/// (and one on the medial sheets its cage could not mesh, when there are any).
 fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, summary: &crate::pipeline::ReconstructSummary) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Study {}\n", study.name);
@@ -392,13 +393,13 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
         summary.worst_crease_angle_deg,
         summary.self_intersection_pairs
     );
-    let tubed = &summary.cage.tubed_sheets;
-    if !tubed.is_empty() {
+    let unmeshed = &summary.cage.unmeshed_sheets;
+    if !unmeshed.is_empty() {
         let _ = writeln!(
             md,
-            "\nThe cage covers {} medial sheet(s) ({:.0} in area) with tube strips, where it could not quad-mesh them: the reconstruction is weaker there than the proposal (listed under cage.tubed_sheets in reconstruction/summary.json).",
-            tubed.len(),
-            tubed.iter().map(|t| t.area).sum::<f64>()
+            "\nThe cage could not quad-mesh {} medial sheet(s) (total medial area {:.0}; tube strips or nothing in their place): the reconstruction may be weaker there than the proposal (cage.unmeshed_sheets in reconstruction/summary.json).",
+            unmeshed.len(),
+            unmeshed.iter().map(|t| t.area).sum::<f64>()
         );
     }
     md

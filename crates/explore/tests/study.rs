@@ -98,6 +98,7 @@ fn shipped_studies_load() {
         load_study(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         loaded += 1;
     }
-    // The cantilever, plate, GE bracket and SimJEB studies.
-    assert!(loaded >= 11, "{loaded} of {} study files loaded", names.len());
+    // All but the two topology-optimization studies.
+    let skipped: Vec<String> = names.iter().filter(|p| !std::fs::read_to_string(p).unwrap().lines().any(|l| l.trim() == "[proposal]")).map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert_eq!(skipped, ["cantilever_top3d.toml", "ge_bracket_topopt.toml"], "{loaded} loaded");
 }
