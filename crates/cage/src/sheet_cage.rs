@@ -265,10 +265,9 @@ fn kept_loops<'a>(sheet: &Sheet, loops: &'a [Vec<Piece>], min_hole_area: f64) ->
 /// why the sheet cannot be meshed.
 #[allow(clippy::type_complexity)]
 fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), &'static str> {
-    let fail = |why: &'static str| why;
     let normal = mean_normal(&medial.centres, &sheet.triangles);
     if normal == DVec3::ZERO {
-        return Err(fail("the sheet has no area"));
+        return Err("the sheet has no area");
     }
     let origin = corner_mean(medial, sheet);
     let e1 = normal.any_orthonormal_vector();
@@ -284,7 +283,7 @@ fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], share
         for k in (0..m).step_by(2) {
             let id = fine[k];
             if local.contains_key(&id) {
-                return Err(fail("a boundary loop passes a vertex twice"));
+                return Err("a boundary loop passes a vertex twice");
             }
             local.insert(id, coarse.len() as u32);
             coarse.push(id);
@@ -304,7 +303,7 @@ fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], share
     };
     let keep: Vec<bool> = coarse.iter().map(|id| shared.contains(id)).collect();
     let planar = mesh_domain(&points, &loops, &keep, 3f64.sqrt() * edge * edge, &midpoint)
-        .ok_or_else(|| fail("its boundary loops overlap in the sheet's mean plane"))?;
+        .ok_or("its boundary loops overlap in the sheet's mean plane")?;
     let holes = planar
         .filled_holes
         .iter()
