@@ -93,12 +93,11 @@ fn shipped_studies_load() {
     let dir = common::repo().join("studies");
     let mut names: Vec<std::path::PathBuf> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
     names.sort();
-    let mut loaded = 0;
-    for path in names.iter().filter(|p| std::fs::read_to_string(p).unwrap().lines().any(|l| l.trim() == "[proposal]")) {
+    let (studies, others): (Vec<_>, Vec<_>) = names.iter().partition(|p| std::fs::read_to_string(p).unwrap().lines().any(|l| l.trim() == "[proposal]"));
+    for path in &studies {
         load_study(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        loaded += 1;
     }
     // All but the two topology-optimization studies.
-    let skipped: Vec<String> = names.iter().filter(|p| !std::fs::read_to_string(p).unwrap().lines().any(|l| l.trim() == "[proposal]")).map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
-    assert_eq!(skipped, ["cantilever_top3d.toml", "ge_bracket_topopt.toml"], "{loaded} loaded");
+    let skipped: Vec<String> = others.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    assert_eq!(skipped, ["cantilever_top3d.toml", "ge_bracket_topopt.toml"], "{} loaded", studies.len());
 }
