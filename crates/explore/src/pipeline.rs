@@ -9,10 +9,10 @@ use medialcad_cad::{write_control_obj, write_limit_stl, write_step, StepOptions}
 use medialcad_cage::{build_cage, cage_hausdorff, cage_stats, read_user_cage, write_cage, Cage, CageOptions, CageStats, HausdorffOptions};
 use medialcad_medial::{ma_format, medial_axis, MedialMesh, MedialOptions, MedialResult};
 use medialcad_mesh::check::{check_and_repair, RepairOptions, RepairReport};
-use medialcad_mesh::geometry::hausdorff_sampled;
+use medialcad_mesh::geometry::{hausdorff_sampled, TriangleBvh};
 use medialcad_mesh::io::{read_tri_mesh, write_stl, StlFormat};
 use medialcad_mesh::progress::Progress;
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+use medialcad_mesh::remesh::{isotropic_remesh, thin_member_thickness, RemeshOptions};
 use medialcad_mesh::TriMesh;
 use medialcad_solid::{apply_edits, build_solid, self_intersections, Edits, IntersectionReport, Solid, SolidOptions};
 use serde::Serialize;
@@ -28,6 +28,9 @@ pub struct PreparedSurface {
     /// The isotropically remeshed surface (the MAT samples are its vertices).
     pub remeshed: TriMesh,
     pub target_edge_length: f64,
+    /// Thickness of the repaired proposal's thinnest members (5th percentile,
+    /// [`thin_member_thickness`]); `None` if unmeasurable.
+    pub thin_member_thickness: Option<f64>,
 }
 
 /// Checks and repairs a surface; one that is still open, non-manifold or self-intersecting after
@@ -59,7 +62,8 @@ pub fn prepare_surface(
     progress.begin("isotropic remeshing", None);
     let remeshed = isotropic_remesh(&repaired, remesh)?;
     progress.end();
-    Ok(PreparedSurface { repaired, report, remeshed: remeshed.mesh, target_edge_length: remeshed.target_edge_length })
+    let thin_member_thickness = thin_member_thickness(&repaired, &TriangleBvh::new(&repaired));
+    Ok(PreparedSurface { repaired, report, remeshed: remeshed.mesh, target_edge_length: remeshed.target_edge_length, thin_member_thickness })
 }
 
 /// Reads a proposal file and prepares it ([`prepare_surface`]).
@@ -140,6 +144,11 @@ pub struct ReconstructSummary {
     pub mean_distance: f64,
     /// Two-sided Hausdorff of the cage's swept balls to the proposal (fraction of the diagonal).
     pub cage_balls_hausdorff_fraction: f64,
+    /// The remesh's target edge length L and the proposal's thinnest members' thickness
+    /// ([`PreparedSurface::thin_member_thickness`]): a plate with fewer than two edges across
+    /// may be lost by the MAT.
+    pub target_edge_length: f64,
+    pub thin_member_thickness: Option<f64>,
     pub remeshed_triangles: usize,
     pub medial_vertices: usize,
     pub medial_faces: usize,
@@ -193,6 +202,8 @@ pub fn write_reconstruction(
         hausdorff_fraction_of_diagonal: distance.max / diagonal,
         mean_distance: distance.mean,
         cage_balls_hausdorff_fraction: balls.max / diagonal,
+        target_edge_length: surface.target_edge_length,
+        thin_member_thickness: surface.thin_member_thickness,
         remeshed_triangles: surface.remeshed.triangles.len(),
         medial_vertices: result.medial.medial.len(),
         medial_faces: result.medial.medial.faces.len(),

@@ -402,7 +402,35 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
             unmeshed.iter().map(|t| t.area).sum::<f64>()
         );
     }
+    if let Some(hint) = thin_member_hint(rows, summary.target_edge_length, summary.thin_member_thickness) {
+        let _ = writeln!(md, "\n{hint}");
+    }
     md
+}
+
+/// k ratio above which [`thin_member_hint`] counts the reconstruction as much weaker.
+const WEAK_K_RATIO: f64 = 1.25;
+/// Fewest remesh edges across the thinnest members below which [`thin_member_hint`] suspects them.
+const EDGES_ACROSS_THIN: f64 = 2.0;
+/// Edges across the thinnest members of the edge length [`thin_member_hint`] suggests (SimJEB 30:
+/// 1.75 mm members, whole at L = 1.5 but not at 1.8).
+const SUGGESTED_EDGES_ACROSS: f64 = 1.2;
+
+/// A sentence for table.md when some load case's k ratio exceeds [`WEAK_K_RATIO`] and the
+/// proposal's thinnest members (`thin`, the 5th percentile of its local thickness) have fewer
+/// than [`EDGES_ACROSS_THIN`] remesh edges (`edge`) across: the MAT's lambda filter shreds the
+/// medial sheet of a plate sampled that sparsely (SimJEB 30's saddle plate), and a finer remesh
+/// may keep it. `None` otherwise.
+fn thin_member_hint(rows: &[TableRow], edge: f64, thin: Option<f64>) -> Option<String> {
+    let worst = rows.iter().filter(|r| r.model != "proposal").map(|r| r.k_ratio).fold(f64::NAN, f64::max);
+    let thin = thin?;
+    if !(worst > WEAK_K_RATIO && thin < EDGES_ACROSS_THIN * edge) {
+        return None;
+    }
+    Some(format!(
+        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the proposal's thinnest members ({thin:.3}, 5th percentile of the local thickness) have fewer than {EDGES_ACROSS_THIN} remesh edges across (L = {edge:.3}): the MAT may have lost such plates. A finer remesh ([reconstruction] edge_length, e.g. {:.2}) samples them better, but the cage responds unevenly to L (SimJEB 30: 1.5 gave k ratios of 1.03 to 1.12, 1.46 gave 1.11 to 1.52), so try a few values.",
+        thin / SUGGESTED_EDGES_ACROSS
+    ))
 }
 
 /// A self-contained HTML page: the table and the pictures.
@@ -440,6 +468,32 @@ mod tests {
         // Asked for, the bar alone is contoured at once.
         let run = bar_pull(&bar, FeSurface::Contoured);
         assert!(run.surface.starts_with("rebuilt from the part's signed distance"), "{}", run.surface);
+    }
+
+    /// The thin-member hint needs both a weak load case and members with fewer than two edges
+    /// across.
+    #[test]
+    fn thin_member_hint_needs_a_weak_case_and_thin_members() {
+        let row = |model: &str, k_ratio: f64| TableRow {
+            model: model.into(),
+            load_case: "ver".into(),
+            volume: 1.0,
+            volume_fraction: 0.1,
+            elements: 1,
+            compliance: 1.0,
+            max_displacement: 1.0,
+            k: 1.0,
+            k_ratio,
+            outside_volume_fraction: 0.0,
+            max_exceedance: 0.0,
+        };
+        let weak = [row("proposal", 1.0), row("reconstruction", 1.1), row("reconstruction", 2.0)];
+        let hint = thin_member_hint(&weak, 2.0, Some(1.8)).expect("weak and thin");
+        assert!(hint.contains("up to 2.00 times") && hint.contains("edge_length, e.g. 1.50"), "{hint}");
+        assert_eq!(thin_member_hint(&weak, 2.0, Some(4.5)), None, "members with two edges across");
+        assert_eq!(thin_member_hint(&weak, 2.0, None), None, "thickness not measured");
+        let fine = [row("proposal", 1.0), row("reconstruction", 1.2)];
+        assert_eq!(thin_member_hint(&fine, 2.0, Some(1.8)), None, "no weak load case");
     }
 
     /// [`part_fe`] of a part holding the bar 20 x 4 x 4 clamped at x = 0 and pulled at x = 20,

@@ -4,6 +4,7 @@ mod shapes;
 
 use glam::DVec3;
 use medialcad_mesh::geometry::*;
+use medialcad_mesh::TriMesh;
 use shapes::{box_surface_distance, coarse_box, grid_box, icosphere};
 
 const LO: DVec3 = DVec3::new(-1.0, -2.0, 0.5);
@@ -190,6 +191,21 @@ fn sampled_thickness_of_plate_is_its_height_even_when_coarse() {
     let bvh = TriangleBvh::new(&mesh);
     let median = sampled_median_thickness(&mesh, &bvh, 2000, 3).expect("closed mesh");
     assert!((median - 1.5).abs() < 1e-9, "{median}");
+}
+
+/// A 1 mm plate (54 % of the area on its faces) beside a 10 mm cube (41 %): the 5th percentile
+/// is the plate's thickness, the 95th the cube's.
+#[test]
+fn thickness_quantiles_of_a_plate_beside_a_cube() {
+    let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
+    mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(40.0, 10.0, 10.0)));
+    let bvh = TriangleBvh::new(&mesh);
+    let q = |q| sampled_thickness_quantile(&mesh, &bvh, 4000, 7, q).expect("closed mesh");
+    assert!((q(0.05) - 1.0).abs() < 1e-9, "{}", q(0.05));
+    assert!((q(0.5) - 1.0).abs() < 1e-9, "{}", q(0.5));
+    assert!(q(0.95) > 9.0 && q(0.95) < 10.0 + 1e-9, "{}", q(0.95));
+    let triangle = TriMesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2]]);
+    assert_eq!(sampled_thickness_quantile(&triangle, &TriangleBvh::new(&triangle), 100, 7, 0.05), None);
 }
 
 #[test]

@@ -39,13 +39,33 @@ pub fn sampled_median_thickness(
     n: usize,
     seed: u64,
 ) -> Option<f64> {
+    median(&mut sampled_depths(mesh, bvh, n, seed))
+}
+
+/// The `q` quantile (0 to 1, nearest rank) of the thickness over `n` area-uniform surface
+/// samples (seeded), measured as [`sampled_median_thickness`] does: the thickness below which a
+/// fraction `q` of the surface lies. `None` if no ray hits.
+pub fn sampled_thickness_quantile(
+    mesh: &TriMesh,
+    bvh: &TriangleBvh,
+    n: usize,
+    seed: u64,
+    q: f64,
+) -> Option<f64> {
+    let mut depths = sampled_depths(mesh, bvh, n, seed);
+    depths.sort_by(f64::total_cmp);
+    let last = depths.len().checked_sub(1)?;
+    Some(depths[((q.clamp(0.0, 1.0) * last as f64).round() as usize).min(last)])
+}
+
+/// The finite inward depths at `n` area-uniform samples (seeded), each about its face normal.
+fn sampled_depths(mesh: &TriMesh, bvh: &TriangleBvh, n: usize, seed: u64) -> Vec<f64> {
     let offset = origin_offset(mesh);
-    let mut depths: Vec<f64> = sample_surface(mesh, n, seed)
+    sample_surface(mesh, n, seed)
         .par_iter()
         .map(|s| inward_depth(bvh, s.point, s.normal, offset))
         .filter(|d| d.is_finite())
-        .collect();
-    median(&mut depths)
+        .collect()
 }
 
 /// Distance by which ray origins are moved inward.

@@ -25,7 +25,7 @@ use crate::progress::{NoProgress, Progress};
 use crate::{MeshError, TriMesh};
 
 pub use keep_volume::{VolumeOffset, VolumeRecord};
-pub use target::{default_target_length, deviation};
+pub use target::{default_target_length, deviation, thin_member_thickness};
 use target::{refined_length, MAX_REFINEMENTS};
 
 /// Settings of [`isotropic_remesh`].

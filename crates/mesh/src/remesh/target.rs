@@ -1,6 +1,6 @@
 //! The default target edge length and the accuracy rule that refines it.
 
-use crate::geometry::{hausdorff_sampled, sampled_median_thickness, TriangleBvh};
+use crate::geometry::{hausdorff_sampled, sampled_median_thickness, sampled_thickness_quantile, TriangleBvh};
 use crate::TriMesh;
 
 /// Surface samples used to measure the median thickness.
@@ -29,6 +29,16 @@ pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
     let raw = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
         .map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
     raw.clamp(shortest_default_length(mesh), diag / 20.0)
+}
+
+/// The fraction of the surface [`thin_member_thickness`] reports the thickness below.
+const THIN_MEMBER_QUANTILE: f64 = 0.05;
+
+/// The thickness of the thinnest members: the 5th percentile of the local thickness over the
+/// samples [`default_target_length`] measures its median on (so the two compare). Members much
+/// thinner than the median get few edges across at the default L; `None` if no ray hits.
+pub fn thin_member_thickness(mesh: &TriMesh, surface: &TriangleBvh) -> Option<f64> {
+    sampled_thickness_quantile(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED, THIN_MEMBER_QUANTILE)
 }
 
 /// Shortest length the default rule and its refinement use: diagonal / 2000.
