@@ -145,8 +145,8 @@ pub struct ReconstructSummary {
     /// Two-sided Hausdorff of the cage's swept balls to the proposal (fraction of the diagonal).
     pub cage_balls_hausdorff_fraction: f64,
     /// The remesh's target edge length L and the proposal's thinnest members' thickness
-    /// ([`PreparedSurface::thin_member_thickness`]): a plate with fewer than two edges across
-    /// may be lost by the MAT.
+    /// ([`PreparedSurface::thin_member_thickness`]): a plate with about one edge across or
+    /// fewer may be lost by the MAT (the study table's hint).
     pub target_edge_length: f64,
     pub thin_member_thickness: Option<f64>,
     pub remeshed_triangles: usize,

@@ -410,26 +410,25 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
 
 /// k ratio above which [`thin_member_hint`] counts the reconstruction as much weaker.
 const WEAK_K_RATIO: f64 = 1.25;
-/// Fewest remesh edges across the thinnest members below which [`thin_member_hint`] suspects them.
-const EDGES_ACROSS_THIN: f64 = 2.0;
-/// Edges across the thinnest members of the edge length [`thin_member_hint`] suggests (SimJEB 30:
-/// 1.75 mm members, whole at L = 1.5 but not at 1.8).
-const SUGGESTED_EDGES_ACROSS: f64 = 1.2;
+/// Remesh edges across the thinnest members (5th percentile of the thickness) that
+/// [`thin_member_hint`] asks for. SimJEB 30, 1.75 mm: lost at L = 2.54 (0.69 edges across) and
+/// 1.8 (0.97), kept at 1.5 (1.16).
+const EDGES_ACROSS_THIN: f64 = 1.2;
 
 /// A sentence for table.md when some load case's k ratio exceeds [`WEAK_K_RATIO`] and the
 /// proposal's thinnest members (`thin`, the 5th percentile of its local thickness) have fewer
 /// than [`EDGES_ACROSS_THIN`] remesh edges (`edge`) across: the MAT's lambda filter shreds the
-/// medial sheet of a plate sampled that sparsely (SimJEB 30's saddle plate), and a finer remesh
-/// may keep it. `None` otherwise.
+/// medial sheet of a plate sampled that sparsely (SimJEB 30's saddle plate), and a remesh at
+/// thin / [`EDGES_ACROSS_THIN`] may keep it. `None` otherwise.
 fn thin_member_hint(rows: &[TableRow], edge: f64, thin: Option<f64>) -> Option<String> {
     let worst = rows.iter().filter(|r| r.model != "proposal").map(|r| r.k_ratio).fold(f64::NAN, f64::max);
-    let thin = thin?;
-    if !(worst > WEAK_K_RATIO && thin < EDGES_ACROSS_THIN * edge) {
+    let suggested = thin? / EDGES_ACROSS_THIN;
+    if !(worst > WEAK_K_RATIO && suggested < edge) {
         return None;
     }
     Some(format!(
-        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the proposal's thinnest members ({thin:.3}, 5th percentile of the local thickness) have fewer than {EDGES_ACROSS_THIN} remesh edges across (L = {edge:.3}): the MAT may have lost such plates. A finer remesh ([reconstruction] edge_length, e.g. {:.2}) samples them better, but the cage responds unevenly to L (SimJEB 30: 1.5 gave k ratios of 1.03 to 1.12, 1.46 gave 1.11 to 1.52), so try a few values.",
-        thin / SUGGESTED_EDGES_ACROSS
+        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the remesh has fewer than {EDGES_ACROSS_THIN} edges (L = {edge:.3}) across the proposal's thinnest members ({:.3}, 5th percentile of the local thickness): the MAT may have lost such plates. A finer remesh ([reconstruction] edge_length, e.g. {suggested:.2}) samples them better, but the cage responds unevenly to L (SimJEB 30: 1.5 gave k ratios of 1.03 to 1.12, 1.46 gave 1.11 to 1.52), so try a few values.",
+        suggested * EDGES_ACROSS_THIN
     ))
 }
 
@@ -470,7 +469,7 @@ mod tests {
         assert!(run.surface.starts_with("rebuilt from the part's signed distance"), "{}", run.surface);
     }
 
-    /// The thin-member hint needs both a weak load case and members with fewer than two edges
+    /// The thin-member hint needs both a weak load case and members with fewer than 1.2 edges
     /// across.
     #[test]
     fn thin_member_hint_needs_a_weak_case_and_thin_members() {
@@ -490,7 +489,7 @@ mod tests {
         let weak = [row("proposal", 1.0), row("reconstruction", 1.1), row("reconstruction", 2.0)];
         let hint = thin_member_hint(&weak, 2.0, Some(1.8)).expect("weak and thin");
         assert!(hint.contains("up to 2.00 times") && hint.contains("edge_length, e.g. 1.50"), "{hint}");
-        assert_eq!(thin_member_hint(&weak, 2.0, Some(4.5)), None, "members with two edges across");
+        assert_eq!(thin_member_hint(&weak, 2.0, Some(2.5)), None, "members with 1.25 edges across");
         assert_eq!(thin_member_hint(&weak, 2.0, None), None, "thickness not measured");
         let fine = [row("proposal", 1.0), row("reconstruction", 1.2)];
         assert_eq!(thin_member_hint(&fine, 2.0, Some(1.8)), None, "no weak load case");
