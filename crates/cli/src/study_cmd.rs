@@ -23,6 +23,7 @@ pub fn run(args: &StudyArgs, bars: &Bars) -> Result<String> {
     let report = run_study(&study, &args.reports, bars)?;
     // The report's warnings (also in table.md).
     report.keep_outs.iter().filter_map(|k| k.warning()).for_each(|w| eprintln!("warning: {w}"));
+    report.notes.iter().for_each(|n| eprintln!("note: {n}"));
     let ratios: Vec<String> = report
         .rows
         .iter()

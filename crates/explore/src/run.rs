@@ -67,6 +67,9 @@ pub struct StudyReport {
     pub left_out_bores: Vec<crate::keepout::LeftOutBore>,
     /// How the proposal and the reconstruction were made one solid each for FE.
     pub solids: Vec<(String, crate::union::UnionReport)>,
+    /// What may make the reconstruction weaker than the proposal ([`weakness_notes`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
     pub time_s: f64,
 }
 
@@ -215,7 +218,8 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, left_out_bores: nd.left_out, solids, time_s: start.elapsed().as_secs_f64() };
+    let notes = weakness_notes(&all, &summary);
+    let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, left_out_bores: nd.left_out, solids, notes, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
 }
@@ -393,19 +397,25 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
         summary.worst_crease_angle_deg,
         summary.self_intersection_pairs
     );
-    let unmeshed = &summary.cage.unmeshed_sheets;
-    if !unmeshed.is_empty() {
-        let _ = writeln!(
-            md,
-            "\nThe cage could not quad-mesh {} medial sheet(s) (total medial area {:.0}; tube strips or nothing in their place): the reconstruction may be weaker there than the proposal (cage.unmeshed_sheets in reconstruction/summary.json).",
-            unmeshed.len(),
-            unmeshed.iter().map(|t| t.area).sum::<f64>()
-        );
-    }
-    if let Some(hint) = thin_member_hint(rows, summary.target_edge_length, summary.thin_member_thickness) {
-        let _ = writeln!(md, "\n{hint}");
+    for note in weakness_notes(rows, summary) {
+        let _ = writeln!(md, "\n{note}");
     }
     md
+}
+
+/// Sentences on what may make the reconstruction weaker than the proposal: medial sheets the
+/// cage could not quad-mesh, and thin members the remesh samples too sparsely
+/// ([`thin_member_hint`]). In `table.md`, in `study.json` and printed by the CLI.
+fn weakness_notes(rows: &[TableRow], summary: &crate::pipeline::ReconstructSummary) -> Vec<String> {
+    let unmeshed = &summary.cage.unmeshed_sheets;
+    let sheets = (!unmeshed.is_empty()).then(|| {
+        format!(
+            "The cage could not quad-mesh {} medial sheet(s) (total medial area {:.0}; tube strips or nothing in their place): the reconstruction may be weaker there than the proposal (cage.unmeshed_sheets in reconstruction/summary.json).",
+            unmeshed.len(),
+            unmeshed.iter().map(|t| t.area).sum::<f64>()
+        )
+    });
+    sheets.into_iter().chain(thin_member_hint(rows, summary.target_edge_length, summary.thin_member_thickness)).collect()
 }
 
 /// k ratio above which [`thin_member_hint`] counts the reconstruction as much weaker.
