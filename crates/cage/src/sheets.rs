@@ -49,12 +49,6 @@ pub struct Link {
     pub reach: f64,
 }
 
-/// [`segment_sheets`] with hysteresis on the noise limit (as the edge linking of Canny 1986): a
-/// sheet below `min_area_factor * (2 r)^2` but not below `link.area_factor * (2 r)^2` stays
-/// when one of its ball centres lies within `link.reach * r` of a sheet that stays (repeatedly,
-/// so through other linked sheets). A plate cut into fragments by steep features (counterbore
-/// steps, bolt walls) keeps the fragments next to its large sheets; an isolated patch of that
-/// size (a node of a truss of bars) is dropped as before.
 /// Area of the medial triangle `f` over `centres`.
 pub(crate) fn triangle_area(centres: &[DVec3], f: &[u32; 3]) -> f64 {
     let c = |k: usize| centres[f[k] as usize];
@@ -68,6 +62,12 @@ pub(crate) fn sheet_sized(area: f64, r: f64, factor: f64) -> bool {
     area >= factor * (2.0 * r).powi(2)
 }
 
+/// [`segment_sheets`] with hysteresis on the noise limit (as the edge linking of Canny 1986): a
+/// sheet below `min_area_factor * (2 r)^2` but not below `link.area_factor * (2 r)^2` stays
+/// when one of its ball centres lies within `link.reach * r` of a sheet that stays (repeatedly,
+/// so through other linked sheets). A plate cut into fragments by steep features (counterbore
+/// steps, bolt walls) keeps the fragments next to its large sheets; an isolated patch of that
+/// size (a node of a truss of bars) is dropped as before.
 pub fn segment_sheets_linked(medial: &MedialMesh, min_area_factor: f64, link: Link, max_fold: f64, max_cone: f64) -> Segmentation {
     let area_of = |f: &[u32; 3]| triangle_area(&medial.centres, f);
     let mut active: Vec<bool> = medial.faces.iter().map(|f| f[0] != f[1] && f[1] != f[2] && f[0] != f[2] && area_of(f) > 0.0).collect();
