@@ -144,10 +144,10 @@ pub struct ReconstructSummary {
     pub mean_distance: f64,
     /// Two-sided Hausdorff of the cage's swept balls to the proposal (fraction of the diagonal).
     pub cage_balls_hausdorff_fraction: f64,
-    /// The remesh's target edge length L and the proposal's thinnest members' thickness
-    /// ([`PreparedSurface::thin_member_thickness`]): a plate with about one edge across or
-    /// fewer may be lost by the MAT (the study table's hint).
+    /// The remesh's target edge length L.
     pub target_edge_length: f64,
+    /// The proposal's thinnest members' thickness ([`PreparedSurface::thin_member_thickness`]),
+    /// which the study compares with L (`run::thin_member_hint`).
     pub thin_member_thickness: Option<f64>,
     pub remeshed_triangles: usize,
     pub medial_vertices: usize,

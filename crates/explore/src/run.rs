@@ -201,7 +201,8 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     write_table_csv(&dir.join("table.csv"), &all)?;
     let mut solids = vec![("proposal".to_string(), proposal_solid.report.clone()), ("reconstruction".to_string(), reconstruction_solid.report.clone())];
     solids.extend(extras.iter().flat_map(|e| e.solids.clone()));
-    let mut markdown = table_markdown(study, &all, space_volume, &summary) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd);
+    let notes = weakness_notes(&all, &summary);
+    let mut markdown = table_markdown(study, &all, space_volume, &summary, &notes) + &non_design_markdown(&nd) + &crate::keepout::keep_out_markdown(&nd);
     markdown.push_str("\nFE surfaces (remeshed at the element size):\n\n");
     for (name, run) in [("proposal", &proposal_fe), ("reconstruction", &reconstruction_fe)] {
         let _ = writeln!(markdown, "- {name}: {}", run.surface.trim_end().replace('\n', "; "));
@@ -218,7 +219,6 @@ pub fn run_study(study: &LoadedStudy, reports_dir: &Path, progress: &dyn Progres
     figures.extend(crate::displacement::displacement_pictures(&dir, runs, &cases)?);
     write_text(&dir.join("index.html"), &index_html(study, &markdown, &figures))?;
     progress.end();
-    let notes = weakness_notes(&all, &summary);
     let report = StudyReport { name: study.name.clone(), design_space_volume: space_volume, rows: all, non_design: nd.regions, keep_outs: nd.keep_outs, left_out_bores: nd.left_out, solids, notes, time_s: start.elapsed().as_secs_f64() };
     crate::report::write_json(&dir.join("study.json"), &report)?;
     Ok(report)
@@ -358,8 +358,8 @@ fn write_table_csv(path: &Path, rows: &[TableRow]) -> Result<(), ExploreError> {
 }
 
 /// The Markdown table in the layout of the paper's Fig. 12, with a line on the reconstruction
-/// (and one on the medial sheets its cage could not mesh, when there are any).
-fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, summary: &crate::pipeline::ReconstructSummary) -> String {
+/// and its weakness `notes` ([`weakness_notes`]).
+fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, summary: &crate::pipeline::ReconstructSummary, notes: &[String]) -> String {
     let mut md = String::new();
     let _ = writeln!(md, "# Study {}\n", study.name);
     if !study.study.description.is_empty() {
@@ -397,7 +397,7 @@ fn table_markdown(study: &LoadedStudy, rows: &[TableRow], space_volume: f64, sum
         summary.worst_crease_angle_deg,
         summary.self_intersection_pairs
     );
-    for note in weakness_notes(rows, summary) {
+    for note in notes {
         let _ = writeln!(md, "\n{note}");
     }
     md
@@ -420,25 +420,26 @@ fn weakness_notes(rows: &[TableRow], summary: &crate::pipeline::ReconstructSumma
 
 /// k ratio above which [`thin_member_hint`] counts the reconstruction as much weaker.
 const WEAK_K_RATIO: f64 = 1.25;
-/// Remesh edges across the thinnest members (5th percentile of the thickness) that
-/// [`thin_member_hint`] asks for. SimJEB 30, 1.75 mm: lost at L = 2.54 (0.69 edges across) and
-/// 1.8 (0.97), kept at 1.5 (1.16).
-const EDGES_ACROSS_THIN: f64 = 1.2;
+/// Target edge lengths L across the thinnest members (5th percentile of the thickness) that
+/// [`thin_member_hint`] asks for. SimJEB 30 (1.745 mm): lost at L = 2.54 (0.69 across) and 1.8
+/// (0.97), kept at 1.5 (1.16); 1.15 suggests 1.52 there, beside the value tried.
+const EDGES_ACROSS_THIN: f64 = 1.15;
 
-/// A sentence for table.md when some load case's k ratio exceeds [`WEAK_K_RATIO`] and the
-/// proposal's thinnest members (`thin`, the 5th percentile of its local thickness) have fewer
-/// than [`EDGES_ACROSS_THIN`] remesh edges (`edge`) across: the MAT's lambda filter shreds the
-/// medial sheet of a plate sampled that sparsely (SimJEB 30's saddle plate), and a remesh at
-/// thin / [`EDGES_ACROSS_THIN`] may keep it. `None` otherwise.
+/// A sentence for table.md when some reconstruction load case's k ratio exceeds
+/// [`WEAK_K_RATIO`] and the target edge length `edge` is above the proposal's thinnest members'
+/// thickness (`thin`, the 5th percentile of its local thickness) / [`EDGES_ACROSS_THIN`],
+/// suggesting that length. A proxy calibrated on one design: on SimJEB 30 the MAT's lambda
+/// filter shreds the medial sheet of the 2.6 mm saddle plate, which the percentile (1.745 mm,
+/// another member) does not measure, and a finer remesh keeps it. `None` otherwise.
 fn thin_member_hint(rows: &[TableRow], edge: f64, thin: Option<f64>) -> Option<String> {
-    let worst = rows.iter().filter(|r| r.model != "proposal").map(|r| r.k_ratio).fold(f64::NAN, f64::max);
-    let suggested = thin? / EDGES_ACROSS_THIN;
+    let worst = rows.iter().filter(|r| r.model == "reconstruction").map(|r| r.k_ratio).fold(f64::NEG_INFINITY, f64::max);
+    let thin = thin?;
+    let suggested = thin / EDGES_ACROSS_THIN;
     if !(worst > WEAK_K_RATIO && suggested < edge) {
         return None;
     }
     Some(format!(
-        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the remesh has fewer than {EDGES_ACROSS_THIN} edges (L = {edge:.3}) across the proposal's thinnest members ({:.3}, 5th percentile of the local thickness): the MAT may have lost such plates. A finer remesh ([reconstruction] edge_length, e.g. {suggested:.2}) samples them better, but the cage responds unevenly to L (SimJEB 30: 1.5 gave k ratios of 1.03 to 1.12, 1.46 gave 1.11 to 1.52), so try a few values.",
-        suggested * EDGES_ACROSS_THIN
+        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the remesh's target edge length (L = {edge:.3}) is above the proposal's thinnest members' thickness ({thin:.3}, 5th percentile of the local thickness) / {EDGES_ACROSS_THIN}: the MAT may have lost thin plates. A finer remesh ([reconstruction] edge_length, e.g. {suggested:.2}) samples them better, but the cage responds unevenly to L, so try a few values (studies/README.md, SimJEB designs)."
     ))
 }
 
@@ -479,8 +480,8 @@ mod tests {
         assert!(run.surface.starts_with("rebuilt from the part's signed distance"), "{}", run.surface);
     }
 
-    /// The thin-member hint needs both a weak load case and members with fewer than 1.2 edges
-    /// across.
+    /// The thin-member hint needs a weak reconstruction load case and a target length above the
+    /// thinnest members' thickness / 1.15; other rows (proposal, optimized) do not count.
     #[test]
     fn thin_member_hint_needs_a_weak_case_and_thin_members() {
         let row = |model: &str, k_ratio: f64| TableRow {
@@ -497,12 +498,15 @@ mod tests {
             max_exceedance: 0.0,
         };
         let weak = [row("proposal", 1.0), row("reconstruction", 1.1), row("reconstruction", 2.0)];
-        let hint = thin_member_hint(&weak, 2.0, Some(1.8)).expect("weak and thin");
-        assert!(hint.contains("up to 2.00 times") && hint.contains("edge_length, e.g. 1.50"), "{hint}");
-        assert_eq!(thin_member_hint(&weak, 2.0, Some(2.5)), None, "members with 1.25 edges across");
+        let hint = thin_member_hint(&weak, 2.0, Some(1.84)).expect("weak and thin");
+        assert!(hint.contains("up to 2.00 times") && hint.contains("edge_length, e.g. 1.60"), "{hint}");
+        assert_eq!(thin_member_hint(&weak, 2.0, Some(2.4)), None, "1.2 edges across");
         assert_eq!(thin_member_hint(&weak, 2.0, None), None, "thickness not measured");
-        let fine = [row("proposal", 1.0), row("reconstruction", 1.2)];
-        assert_eq!(thin_member_hint(&fine, 2.0, Some(1.8)), None, "no weak load case");
+        let fine = [row("proposal", 1.0), row("reconstruction", 1.2), row("reconstruction", 1.25)];
+        assert_eq!(thin_member_hint(&fine, 2.0, Some(1.84)), None, "no load case above 1.25");
+        let others = [row("proposal", 3.0), row("optimized", 2.0), row("reconstruction", 1.0)];
+        assert_eq!(thin_member_hint(&others, 2.0, Some(1.84)), None, "only the reconstruction counts");
+        assert_eq!(thin_member_hint(&[], 2.0, Some(1.84)), None, "no rows");
     }
 
     /// [`part_fe`] of a part holding the bar 20 x 4 x 4 clamped at x = 0 and pulled at x = 20,

@@ -193,19 +193,32 @@ fn sampled_thickness_of_plate_is_its_height_even_when_coarse() {
     assert!((median - 1.5).abs() < 1e-9, "{median}");
 }
 
-/// A 1 mm plate (54 % of the area on its faces) beside a 10 mm cube (41 %): the 5th percentile
-/// is the plate's thickness, the 95th the cube's.
+/// A 20 x 20 x 1 plate beside a 36 mm cube: the plate's faces are 9.2 % of the area, so the
+/// 5th percentile is the plate's thickness while the median is the cube's (the plate's 1 mm
+/// side faces, 0.9 %, read in between: the 10 degree cone leaves through the faces).
 #[test]
 fn thickness_quantiles_of_a_plate_beside_a_cube() {
     let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
-    mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(40.0, 10.0, 10.0)));
+    mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(66.0, 36.0, 36.0)));
     let bvh = TriangleBvh::new(&mesh);
     let q = |q| sampled_thickness_quantile(&mesh, &bvh, 4000, 7, q).expect("closed mesh");
     assert!((q(0.05) - 1.0).abs() < 1e-9, "{}", q(0.05));
-    assert!((q(0.5) - 1.0).abs() < 1e-9, "{}", q(0.5));
-    assert!(q(0.95) > 9.0 && q(0.95) < 10.0 + 1e-9, "{}", q(0.95));
+    assert!((q(0.5) - 36.0).abs() < 1e-9, "{}", q(0.5));
+    assert!(q(0.0) <= q(0.05) && q(1.0) >= q(0.5));
     let triangle = TriMesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2]]);
     assert_eq!(sampled_thickness_quantile(&triangle, &TriangleBvh::new(&triangle), 100, 7, 0.05), None);
+}
+
+/// The thinnest-member thickness of a uniform plate is its thickness, three times the default
+/// edge length (median thickness / 3), both measured on the same samples.
+#[test]
+fn thin_member_thickness_of_a_plate_is_three_default_edges() {
+    use medialcad_mesh::remesh::{default_target_length, thin_member_thickness};
+    let mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 12.0, 1.5));
+    let bvh = TriangleBvh::new(&mesh);
+    let thin = thin_member_thickness(&mesh, &bvh).expect("closed mesh");
+    assert!((thin - 1.5).abs() < 1e-9, "{thin}");
+    assert!((thin - 3.0 * default_target_length(&mesh, &bvh)).abs() < 1e-9);
 }
 
 #[test]

@@ -42,9 +42,11 @@ pub fn sampled_median_thickness(
     median(&mut sampled_depths(mesh, bvh, n, seed))
 }
 
-/// The `q` quantile (0 to 1, nearest rank) of the thickness over `n` area-uniform surface
-/// samples (seeded), measured as [`sampled_median_thickness`] does: the thickness below which a
-/// fraction `q` of the surface lies. `None` if no ray hits.
+/// The `q` quantile (nearest rank, the smallest value with at least a fraction `q` of the
+/// values at or below it; `q` clamped to [0, 1]) of the thickness over `n` area-uniform surface
+/// samples (seeded), measured as [`sampled_median_thickness`] does: the thickness below which
+/// about a fraction `q` of the measured surface lies (samples whose rays all miss do not
+/// count). `None` if no ray hits.
 pub fn sampled_thickness_quantile(
     mesh: &TriMesh,
     bvh: &TriangleBvh,
@@ -54,8 +56,8 @@ pub fn sampled_thickness_quantile(
 ) -> Option<f64> {
     let mut depths = sampled_depths(mesh, bvh, n, seed);
     depths.sort_by(f64::total_cmp);
-    let last = depths.len().checked_sub(1)?;
-    Some(depths[((q.clamp(0.0, 1.0) * last as f64).round() as usize).min(last)])
+    let rank = (q.clamp(0.0, 1.0) * depths.len() as f64).ceil() as usize;
+    depths.get(rank.saturating_sub(1)).copied()
 }
 
 /// The finite inward depths at `n` area-uniform samples (seeded), each about its face normal.
