@@ -21,6 +21,11 @@ use crate::progress::Bars;
 /// Options shared by `cage` and `reconstruct`.
 #[derive(clap::Args)]
 pub struct CageArgs {
+    /// Target edge length of the proposal's isotropic remeshing (mm); default: median thickness
+    /// / 3, refined until the remesh lies within 0.5 % of the bounding-box diagonal of the input.
+    /// Plates much thinner than the median may need a finer one (a study's table.md says when).
+    #[arg(long)]
+    pub edge_length: Option<f64>,
     /// A user-made quad cage (OBJ, e.g. from Blender; groups become radius groups) used instead
     /// of the automatic cage; the medial radii are mapped onto it.
     #[arg(long)]
@@ -40,6 +45,11 @@ pub struct CageArgs {
 }
 
 impl CageArgs {
+    /// The remeshing of a proposal: the defaults with the given edge length.
+    fn remesh(&self) -> RemeshOptions {
+        RemeshOptions { target_edge_length: self.edge_length, ..Default::default() }
+    }
+
     fn apply(&self, options: &mut ReconstructOptions) {
         options.user_cage = self.cage.clone();
         if let Some(n) = self.faces {
@@ -91,7 +101,7 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
     if let Some(path) = &args.edits {
         options.edits = Edits::read(path)?;
     }
-    let surface = read_proposal(&args.input, &RepairOptions::default(), &RemeshOptions::default(), bars)?;
+    let surface = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh(), bars)?;
     let result = reconstruct(&surface, &options, bars)?;
     for note in cage_notes(&result.base_cage) {
         eprintln!("note: {note}");
@@ -141,12 +151,15 @@ pub fn run_cage(args: &CageCmdArgs, bars: &Bars) -> Result<String> {
     let mut options = ReconstructOptions::default();
     args.cage.apply(&mut options);
     let (medial, surface) = if is_ma(&args.input) {
+        if args.cage.edge_length.is_some() {
+            anyhow::bail!("--edge-length remeshes a proposal; the .ma input {} comes with its remeshed surface", args.input.display());
+        }
         let surface_path = args.input.with_file_name("remeshed.stl");
         let surface = read_tri_mesh(&surface_path)
             .with_context(|| format!("a .ma input needs the remeshed surface {} beside it", surface_path.display()))?;
         (read_ma(&args.input)?, surface)
     } else {
-        let prepared = read_proposal(&args.input, &RepairOptions::default(), &RemeshOptions::default(), bars)?;
+        let prepared = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh(), bars)?;
         (medial_axis(&prepared.remeshed, &options.medial, bars)?.medial, prepared.remeshed)
     };
     let cage = make_cage(&medial, &surface, &options, bars)?;

@@ -1,7 +1,7 @@
 //! The `medialcad` binary end to end: `reconstruct` is deterministic (two runs, on one and on
 //! three threads, write the same files byte for byte, the summary's stage times aside), and bad
 //! input fails with a clear error naming the file, without a panic and without leaving outputs
-//! behind.
+//! behind; `--edge-length` reaches the remesh of `reconstruct` and `cage`.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -138,6 +138,34 @@ fn bad_input_fails_cleanly_without_outputs() {
         let kept = files(&existing);
         assert_eq!(kept.keys().collect::<Vec<_>>(), ["earlier.txt"], "{}: outputs left in an existing folder", input.display());
         assert_eq!(kept["earlier.txt"], b"earlier");
+    }
+    fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `medialcad -q ARGS...` in the workspace root.
+fn medialcad(args: &[String]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_medialcad")).current_dir(workspace_root()).arg("-q").args(args).output().expect("the medialcad binary runs")
+}
+
+#[test]
+fn edge_length_sets_the_remesh_of_reconstruct_and_cage() {
+    let dir = scratch("edge_length");
+    let path = |name: &str| dir.join(name).display().to_string();
+    let strings = |args: &[&str]| args.iter().map(|a| a.to_string()).collect::<Vec<_>>();
+    let run = medialcad(&strings(&["reconstruct", PLATE, "-o", &path("given"), "--edge-length", "1.7"]));
+    assert!(run.status.success(), "reconstruct failed: {}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&fs::read(dir.join("given/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["target_edge_length"], 1.7);
+    // A .ma input has its remeshed surface already; a non-positive length is refused.
+    let ma = path("given/medial.ma");
+    for (args, cause) in [
+        (strings(&["cage", &ma, "--edge-length", "1.7", "-o", &path("c1")]), "--edge-length"),
+        (strings(&["cage", PLATE, "--edge-length", "0", "-o", &path("c2")]), "not positive"),
+    ] {
+        let run = medialcad(&args);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success() && run.status.code() != Some(101), "{args:?}: {stderr}");
+        assert!(stderr.contains(cause), "{args:?}: the error does not say '{cause}': {stderr}");
     }
     fs::remove_dir_all(&dir).unwrap();
 }
