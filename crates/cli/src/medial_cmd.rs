@@ -23,8 +23,9 @@ pub struct MedialArgs {
     /// Output folder (created when missing).
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
-    /// Target edge length of the isotropic remeshing (mm); default: median thickness / 3, refined
-    /// until the remesh lies within 0.5 % of the bounding-box diagonal of the input.
+    /// Target edge length of the isotropic remeshing (mm); default: median thickness / 3 (at
+    /// most the thinnest members' / 1.15), refined until the remesh lies within 0.5 % of the
+    /// bounding-box diagonal of the input.
     #[arg(long)]
     pub edge_length: Option<f64>,
     /// Remeshing iterations.

@@ -22,8 +22,8 @@ use crate::progress::Bars;
 #[derive(clap::Args)]
 pub struct CageArgs {
     /// Target edge length of the proposal's isotropic remeshing (mm); default: median thickness
-    /// / 3, refined until the remesh lies within 0.5 % of the bounding-box diagonal of the input.
-    /// Plates much thinner than the median may need a finer one (a study's table.md says when).
+    /// / 3 (at most the thinnest members' / 1.15), refined until the remesh lies within 0.5 % of
+    /// the bounding-box diagonal of the input.
     #[arg(long)]
     pub edge_length: Option<f64>,
     /// A user-made quad cage (OBJ, e.g. from Blender; groups become radius groups) used instead

@@ -19,7 +19,7 @@ use medialcad_cad::write_step_with_bodies;
 use medialcad_mesh::io::{read_tri_mesh, write_stl, StlFormat};
 use medialcad_mesh::progress::Progress;
 use medialcad_fem::meshing::default_target_size;
-use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
+use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions, EDGES_ACROSS_THIN_MEMBERS};
 use medialcad_mesh::TriMesh;
 use medialcad_solid::{Bounds, Edits};
 use serde::Serialize;
@@ -420,26 +420,21 @@ fn weakness_notes(rows: &[TableRow], summary: &crate::pipeline::ReconstructSumma
 
 /// k ratio above which [`thin_member_hint`] counts the reconstruction as much weaker.
 const WEAK_K_RATIO: f64 = 1.25;
-/// Target edge lengths L across the thinnest members (5th percentile of the thickness) that
-/// [`thin_member_hint`] asks for. SimJEB 30 (1.745 mm): lost at L = 2.54 (0.69 across) and 1.8
-/// (0.97), kept at 1.5 (1.16); 1.15 suggests 1.52 there, beside the value tried.
-const EDGES_ACROSS_THIN: f64 = 1.15;
 
 /// A sentence for table.md when some reconstruction load case's k ratio exceeds
 /// [`WEAK_K_RATIO`] and the target edge length `edge` is above the proposal's thinnest members'
-/// thickness (`thin`, the 5th percentile of its local thickness) / [`EDGES_ACROSS_THIN`],
-/// suggesting that length. A proxy calibrated on one design: on SimJEB 30 the MAT's lambda
-/// filter shreds the medial sheet of the 2.6 mm saddle plate, which the percentile (1.745 mm,
-/// another member) does not measure, and a finer remesh keeps it. `None` otherwise.
+/// thickness (`thin`, the 5th percentile of its local thickness) / [`EDGES_ACROSS_THIN_MEMBERS`],
+/// suggesting that length, which the default rule would have taken. So it appears only with a
+/// given `edge_length`. `None` otherwise.
 fn thin_member_hint(rows: &[TableRow], edge: f64, thin: Option<f64>) -> Option<String> {
     let worst = rows.iter().filter(|r| r.model == "reconstruction").map(|r| r.k_ratio).fold(f64::NEG_INFINITY, f64::max);
     let thin = thin?;
-    let suggested = thin / EDGES_ACROSS_THIN;
+    let suggested = thin / EDGES_ACROSS_THIN_MEMBERS;
     if !(worst > WEAK_K_RATIO && suggested < edge) {
         return None;
     }
     Some(format!(
-        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the remesh's target edge length (L = {edge:.3}) is above the proposal's thinnest members' thickness ({thin:.3}, 5th percentile of the local thickness) / {EDGES_ACROSS_THIN}: the MAT may have lost thin plates. A finer remesh ([reconstruction] edge_length, e.g. {suggested:.2}) samples them better, but the cage responds unevenly to L, so try a few values (studies/README.md, SimJEB designs)."
+        "The reconstruction is up to {worst:.2} times as compliant (k) as the proposal, and the remesh's target edge length (L = {edge:.3}) is above the proposal's thinnest members' thickness ({thin:.3}, 5th percentile of the local thickness) / {EDGES_ACROSS_THIN_MEMBERS}: the MAT may have lost thin plates. A finer remesh ([reconstruction] edge_length, e.g. {suggested:.2}, the default rule's bound) samples them better, but the cage responds unevenly to L, so try a few values (studies/README.md, SimJEB designs)."
     ))
 }
 

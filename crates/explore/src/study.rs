@@ -51,8 +51,9 @@ pub struct ReconstructionSpec {
     /// At most this many cage faces (default: automatic).
     #[serde(default)]
     pub faces: Option<usize>,
-    /// Target edge length of the isotropic remeshing (default: median thickness / 3, refined until
-    /// the remesh lies within 0.5 % of the bounding-box diagonal of the input).
+    /// Target edge length of the isotropic remeshing (default: median thickness / 3, at most the
+    /// thinnest members' / 1.15, refined until the remesh lies within 0.5 % of the bounding-box
+    /// diagonal of the input).
     #[serde(default)]
     pub edge_length: Option<f64>,
     /// Dilation and rim settings (`rim_shape`, `rim_scale`, `dilation`, `groups`, ...).

@@ -1,5 +1,5 @@
 //! The cantilever TO export (inward winding, one island): repaired by mesh::check and remeshed
-//! at the CLI defaults (remesher default edge, median thickness / 3 = 0.61 mm here; default MAT
+//! at the CLI defaults (remesher default edge, about 0.6 mm here; default MAT
 //! options), it gives a medial axis with the common guarantees. Its thinnest members are sampled
 //! by fewer than two edges across: no Voronoi face there is all inside, and without the poles of
 //! uncovered samples (`medialcad_medial::coverage`) the welded surface missed them (ball-union

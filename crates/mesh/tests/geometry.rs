@@ -209,6 +209,18 @@ fn thickness_quantiles_of_a_plate_beside_a_cube() {
     assert_eq!(sampled_thickness_quantile(&triangle, &TriangleBvh::new(&triangle), 100, 7, 0.05), None);
 }
 
+/// The default edge length follows the thinnest members when they are much thinner than the
+/// median: beside the 36 mm cube the 1 mm plate's thickness / 1.15 (not 36 / 3, clamped to
+/// diagonal / 20 = 4.2).
+#[test]
+fn default_length_keeps_edges_across_thin_members() {
+    use medialcad_mesh::remesh::{default_target_length, EDGES_ACROSS_THIN_MEMBERS};
+    let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
+    mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(66.0, 36.0, 36.0)));
+    let l = default_target_length(&mesh, &TriangleBvh::new(&mesh));
+    assert!((l - 1.0 / EDGES_ACROSS_THIN_MEMBERS).abs() < 1e-9, "{l}");
+}
+
 /// The thinnest-member thickness of a uniform plate is its thickness, three times the default
 /// edge length (median thickness / 3), both measured on the same samples.
 #[test]

@@ -25,15 +25,15 @@ use crate::progress::{NoProgress, Progress};
 use crate::{MeshError, TriMesh};
 
 pub use keep_volume::{VolumeOffset, VolumeRecord};
-pub use target::{default_target_length, deviation, thin_member_thickness};
+pub use target::{default_target_length, deviation, thin_member_thickness, EDGES_ACROSS_THIN_MEMBERS};
 use target::{refined_length, MAX_REFINEMENTS};
 
 /// Settings of [`isotropic_remesh`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RemeshOptions {
-    /// Target edge length L; `None`: [`default_target_length`] (median thickness / 3, clamped
-    /// to [diagonal / 2000, diagonal / 20]), refined until the remesh follows the input within
-    /// [`RemeshOptions::max_deviation`].
+    /// Target edge length L; `None`: [`default_target_length`] (median thickness / 3, at most
+    /// the thinnest members' / 1.15, clamped to [diagonal / 2000, diagonal / 20]), refined until
+    /// the remesh follows the input within [`RemeshOptions::max_deviation`].
     pub target_edge_length: Option<f64>,
     /// Accuracy of the default length, as a fraction of the input's bounding-box diagonal: a
     /// remesh at the default L whose [`deviation`] from the input exceeds it is redone at a

@@ -21,13 +21,24 @@ const REFINE_MARGIN: f64 = 0.9;
 /// The smallest factor on L in one refinement step (L shrinks at most by half).
 const SMALLEST_STEP: f64 = 0.5;
 
+/// Target edges across the thinnest members ([`thin_member_thickness`]) that the default length
+/// keeps. The MAT needs samples dense against the local feature size (Amenta et al.'s
+/// epsilon-sampling); on SimJEB 30 (thinnest members 1.745 mm) the medial sheet of a 2.6 mm
+/// plate was shredded at L = 2.54 and 1.8 (0.69 and 0.97 edges across) and whole at 1.5 (1.16).
+pub const EDGES_ACROSS_THIN_MEMBERS: f64 = 1.15;
+
 /// Default target edge length: median local thickness / 3 (about three edges across a typical
-/// member), clamped to [`shortest_default_length`, diagonal / 20]; the mean input edge length
-/// (clamped the same way) when no thickness can be measured (open mesh).
+/// member), but at most the thinnest members' thickness / [`EDGES_ACROSS_THIN_MEMBERS`],
+/// clamped to [`shortest_default_length`, diagonal / 20]; the mean input edge length (clamped the
+/// same way) when no thickness can be measured (open mesh). The thin-member bound moves only
+/// proposals whose 5th thickness percentile is below 38 % of the median: of the bundled cases
+/// SimJEB 30 (2.54 -> 1.52; its k ratios 1.02 to 1.15 instead of 1.06 to 2.75) and the top3d
+/// cantilever (0.71 -> 0.60, its sub-voxel skins; k ratio 1.012 instead of 0.991).
 pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
     let diag = diagonal(mesh);
-    let raw = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
+    let typical = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
         .map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
+    let raw = thin_member_thickness(mesh, surface).map_or(typical, |t| typical.min(t / EDGES_ACROSS_THIN_MEMBERS));
     raw.clamp(shortest_default_length(mesh), diag / 20.0)
 }
 
@@ -35,8 +46,8 @@ pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
 const THIN_MEMBER_QUANTILE: f64 = 0.05;
 
 /// The thickness of the thinnest members: the 5th percentile of the local thickness over the
-/// samples [`default_target_length`] measures its median on (so the two compare). Members much
-/// thinner than the median get few edges across at the default L; `None` if no ray hits.
+/// samples [`default_target_length`] measures its median on (so the two compare), which bounds
+/// the default length; `None` if no ray hits.
 pub fn thin_member_thickness(mesh: &TriMesh, surface: &TriangleBvh) -> Option<f64> {
     sampled_thickness_quantile(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED, THIN_MEMBER_QUANTILE)
 }
