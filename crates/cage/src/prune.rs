@@ -30,8 +30,9 @@
 //! part off: so a dropped region that joins two kept parts of some size is kept
 //! ([`PruneOptions::bridge_min_area`]); spurs, which touch one kept part, go as before. Of the
 //! seven cage cases only 252 has such a region (its lug plates' halves next to the wedge):
-//! 3.14 / 4.43 -> 2.56 / 4.57 (its cage lugs become plates on the wedge instead of rings on
-//! thin legs); the others, the GE bracket and the analytic cases keep their cages.
+//! 3.14 / 4.43 -> 2.56 / 4.57 at the default remesh of then (its cage lugs become plates on the
+//! wedge instead of rings on thin legs); the others, the GE bracket and the analytic cases keep
+//! their cages.
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -47,17 +47,19 @@ fn the_cantilever_cage_reproduces_the_proposal_within_three_percent() {
 
 /// The one flap of thin skin the slab cage leaves out is reported where rays along y through
 /// the proposal find it (a scan of the STL: x 40 to 50, z 1.2 to 4.5 above the bottom chord,
-/// 0.04 to 0.8 mm of material, its tip 4 mm short of the next member), and nothing else is. The
-/// default remesh (about 0.6 mm, bound by the thinnest members) samples it finely enough that its medial
-/// sheet comes in two pieces, each reported.
+/// 0.04 to 0.8 mm of material, its tip 4 mm short of the next member), and nothing else is. At
+/// the default remesh (about 0.6 mm, bound by the thinnest members) the slab's ray grid finds
+/// it as one or two connected groups of rays, each reported; together they hold the flap's
+/// volume (a few tenths of a mm^3).
 #[test]
 fn the_cantilever_cage_reports_the_skin_flap_it_leaves_out() {
     let (_, _, cage) = cantilever_cage();
-    assert!(!cage.thin_flaps.is_empty(), "the flap is not reported");
+    assert!((1..=2).contains(&cage.thin_flaps.len()), "{:?}", cage.thin_flaps);
     for flap in &cage.thin_flaps {
         let [x, _, z] = flap.centre;
         assert!((40.0..50.0).contains(&x) && (1.2..4.5).contains(&z), "{flap:?}");
         assert!(flap.max_thickness < 1.0, "{flap:?}");
     }
-    assert!(cage.thin_flaps.iter().map(|f| f.volume).sum::<f64>() < 2.0, "{:?}", cage.thin_flaps);
+    let volume: f64 = cage.thin_flaps.iter().map(|f| f.volume).sum();
+    assert!((0.2..2.0).contains(&volume), "{:?}", cage.thin_flaps);
 }

@@ -424,8 +424,9 @@ const WEAK_K_RATIO: f64 = 1.25;
 /// A sentence for table.md when some reconstruction load case's k ratio exceeds
 /// [`WEAK_K_RATIO`] and the target edge length `edge` is above the proposal's thinnest members'
 /// thickness (`thin`, the 5th percentile of its local thickness) / [`EDGES_ACROSS_THIN_MEMBERS`],
-/// suggesting that length, which the default rule would have taken. So it appears only with a
-/// given `edge_length`. `None` otherwise.
+/// suggesting that length, which the default rule takes unless its floors (a third of median
+/// thickness / 3, diagonal / 2000) lift it. So it appears with a given `edge_length` or on
+/// proposals with members that thin. `None` otherwise.
 fn thin_member_hint(rows: &[TableRow], edge: f64, thin: Option<f64>) -> Option<String> {
     let worst = rows.iter().filter(|r| r.model == "reconstruction").map(|r| r.k_ratio).fold(f64::NEG_INFINITY, f64::max);
     let thin = thin?;
@@ -496,6 +497,7 @@ mod tests {
         let hint = thin_member_hint(&weak, 2.0, Some(1.84)).expect("weak and thin");
         assert!(hint.contains("up to 2.00 times") && hint.contains("edge_length, e.g. 1.60"), "{hint}");
         assert_eq!(thin_member_hint(&weak, 2.0, Some(2.4)), None, "1.2 edges across");
+        assert_eq!(thin_member_hint(&weak, 2.0, Some(2.0 * EDGES_ACROSS_THIN_MEMBERS)), None, "at the bound");
         assert_eq!(thin_member_hint(&weak, 2.0, None), None, "thickness not measured");
         let fine = [row("proposal", 1.0), row("reconstruction", 1.2), row("reconstruction", 1.25)];
         assert_eq!(thin_member_hint(&fine, 2.0, Some(1.84)), None, "no load case above 1.25");

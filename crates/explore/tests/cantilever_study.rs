@@ -84,7 +84,7 @@ fn a_body_inside_the_part_is_not_joined_and_one_outside_is() {
 }
 
 #[test]
-#[ignore = "long (the whole README study, 152 s at load 4-5; not CI time); passes since the cage quads no longer fold, plates the part fills are not joined, the FE surface keeps the rims' volume and the evaluations use Tet4 at 1 mm (reconstruction k ratio 0.991, optimized 0.982, 0 % outside)"]
+#[ignore = "long (the whole README study, 152 s at load 4-5; not CI time); passes since the cage quads no longer fold, plates the part fills are not joined, the FE surface keeps the rims' volume and the evaluations use Tet4 at 1 mm (reconstruction k ratio 1.012, optimized 0.980, 0 % outside, December 2026)"]
 fn cantilever_study_optimized_k_ratio_at_most_one_inside_the_box() {
     let study = load_study(&repo().join("studies/cantilever.toml")).expect("study");
     let out = repo().join("target/study-tests/cantilever");

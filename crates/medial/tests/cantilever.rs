@@ -3,7 +3,8 @@
 //! options), it gives a medial axis with the common guarantees. Its thinnest members are sampled
 //! by fewer than two edges across: no Voronoi face there is all inside, and without the poles of
 //! uncovered samples (`medialcad_medial::coverage`) the welded surface missed them (ball-union
-//! Hausdorff 2.8 % of the diagonal; 0.9 % with them).
+//! Hausdorff 2.8 % of the diagonal; 0.9 % with them; measured at the 0.61 mm edge the default
+//! gave before its thin-member bound).
 
 mod common;
 

@@ -210,15 +210,20 @@ fn thickness_quantiles_of_a_plate_beside_a_cube() {
 }
 
 /// The default edge length follows the thinnest members when they are much thinner than the
-/// median: beside the 36 mm cube the 1 mm plate's thickness / 1.15 (not 36 / 3, clamped to
-/// diagonal / 20 = 4.2).
+/// median: beside a 40 x 40 x 6 slab (median 6, so 6 / 3 = 2) a 1 mm plate on 16 % of the area
+/// sets it to 1 / 1.15; beside a 36 mm cube (36 / 3 = 12) the bound stops at a third of that, 4.
 #[test]
 fn default_length_keeps_edges_across_thin_members() {
     use medialcad_mesh::remesh::{default_target_length, EDGES_ACROSS_THIN_MEMBERS};
-    let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
-    mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(66.0, 36.0, 36.0)));
-    let l = default_target_length(&mesh, &TriangleBvh::new(&mesh));
+    let beside = |lo: DVec3, hi: DVec3| {
+        let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
+        mesh.append(&coarse_box(lo, hi));
+        default_target_length(&mesh, &TriangleBvh::new(&mesh))
+    };
+    let l = beside(DVec3::new(30.0, 0.0, 0.0), DVec3::new(70.0, 40.0, 6.0));
     assert!((l - 1.0 / EDGES_ACROSS_THIN_MEMBERS).abs() < 1e-9, "{l}");
+    let l = beside(DVec3::new(30.0, 0.0, 0.0), DVec3::new(66.0, 36.0, 36.0));
+    assert!((l - 4.0).abs() < 1e-9, "{l}");
 }
 
 /// The thinnest-member thickness of a uniform plate is its thickness, three times the default

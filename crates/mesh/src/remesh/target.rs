@@ -27,19 +27,27 @@ const SMALLEST_STEP: f64 = 0.5;
 /// plate was shredded at L = 2.54 and 1.8 (0.69 and 0.97 edges across) and whole at 1.5 (1.16).
 pub const EDGES_ACROSS_THIN_MEMBERS: f64 = 1.15;
 
+/// How much shorter than median thickness / 3 the thin-member bound may make the default length
+/// (at most 9 times the triangles), so that slivers over 5 % of a proposal cannot blow up the
+/// remesh.
+const THIN_MEMBER_MAX_REFINEMENT: f64 = 3.0;
+
 /// Default target edge length: median local thickness / 3 (about three edges across a typical
-/// member), but at most the thinnest members' thickness / [`EDGES_ACROSS_THIN_MEMBERS`],
-/// clamped to [`shortest_default_length`, diagonal / 20]; the mean input edge length (clamped the
-/// same way) when no thickness can be measured (open mesh). The thin-member bound moves only
-/// proposals whose 5th thickness percentile is below 38 % of the median: of the bundled cases
-/// SimJEB 30 (2.54 -> 1.52; its k ratios 1.02 to 1.15 instead of 1.06 to 2.75) and the top3d
-/// cantilever (0.71 -> 0.60, its sub-voxel skins; k ratio 1.012 instead of 0.991).
+/// member), but at most the thinnest members' thickness / [`EDGES_ACROSS_THIN_MEMBERS`] (and not
+/// below a third of median thickness / 3), clamped to [`shortest_default_length`, diagonal /
+/// 20]; the mean input edge length (clamped the same way) when no thickness can be measured
+/// (open mesh). The thin-member bound moves only proposals whose 5th thickness percentile is
+/// below 38 % of the median: of the bundled cases SimJEB 30 (2.54 -> 1.52; its k ratios 1.02
+/// to 1.15 instead of 1.06 to 2.75), the top3d cantilever (0.71 -> 0.60, its sub-voxel skins;
+/// k ratio 1.012 instead of 0.991) and SimJEB 252 (8.4 -> 6.6 before the accuracy refinement,
+/// which ends at 4.5 instead of 4.6; its study gives 4).
 pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
     let diag = diagonal(mesh);
     let typical = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
         .map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
-    let raw = thin_member_thickness(mesh, surface).map_or(typical, |t| typical.min(t / EDGES_ACROSS_THIN_MEMBERS));
-    raw.clamp(shortest_default_length(mesh), diag / 20.0)
+    let thin = thin_member_thickness(mesh, surface)
+        .map_or(typical, |t| (t / EDGES_ACROSS_THIN_MEMBERS).max(typical / THIN_MEMBER_MAX_REFINEMENT));
+    typical.min(thin).clamp(shortest_default_length(mesh), diag / 20.0)
 }
 
 /// The fraction of the surface [`thin_member_thickness`] reports the thickness below.
