@@ -189,7 +189,7 @@ fn hausdorff_of_nested_boxes() {
 fn sampled_thickness_of_plate_is_its_height_even_when_coarse() {
     let mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 12.0, 1.5));
     let bvh = TriangleBvh::new(&mesh);
-    let median = sampled_median_thickness(&mesh, &bvh, 2000, 3).expect("closed mesh");
+    let median = SampledThickness::measure(&mesh, &bvh, 2000, 3).median().expect("closed mesh");
     assert!((median - 1.5).abs() < 1e-9, "{median}");
 }
 
@@ -201,12 +201,14 @@ fn thickness_quantiles_of_a_plate_beside_a_cube() {
     let mut mesh = coarse_box(DVec3::ZERO, DVec3::new(20.0, 20.0, 1.0));
     mesh.append(&coarse_box(DVec3::new(30.0, 0.0, 0.0), DVec3::new(66.0, 36.0, 36.0)));
     let bvh = TriangleBvh::new(&mesh);
-    let q = |q| sampled_thickness_quantile(&mesh, &bvh, 4000, 7, q).expect("closed mesh");
+    let samples = SampledThickness::measure(&mesh, &bvh, 4000, 7);
+    let q = |q| samples.quantile(q).expect("closed mesh");
     assert!((q(0.05) - 1.0).abs() < 1e-9, "{}", q(0.05));
     assert!((q(0.5) - 36.0).abs() < 1e-9, "{}", q(0.5));
     assert!(q(0.0) <= q(0.05) && q(1.0) >= q(0.5));
     let triangle = TriMesh::new(vec![DVec3::ZERO, DVec3::X, DVec3::Y], vec![[0, 1, 2]]);
-    assert_eq!(sampled_thickness_quantile(&triangle, &TriangleBvh::new(&triangle), 100, 7, 0.05), None);
+    let none = SampledThickness::measure(&triangle, &TriangleBvh::new(&triangle), 100, 7);
+    assert_eq!((none.median(), none.quantile(0.05)), (None, None));
 }
 
 /// The default edge length follows the thinnest members when they are much thinner than the

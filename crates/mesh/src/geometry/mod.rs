@@ -17,5 +17,5 @@ pub use distance::{hausdorff_sampled, point_distances, DistanceStats};
 pub use normals::{face_normals, vertex_normals};
 pub use rng::SplitMix64;
 pub use sample::{sample_surface, SurfaceSample};
-pub use thickness::{local_thickness, median_thickness, sampled_median_thickness, sampled_thickness_quantile};
+pub use thickness::{local_thickness, median_thickness, SampledThickness};
 pub use winding::triangle_solid_angle;

@@ -30,44 +30,41 @@ pub fn local_thickness(mesh: &TriMesh, bvh: &TriangleBvh) -> Vec<f64> {
         .collect()
 }
 
-/// Median thickness over `n` area-uniform surface samples (seeded), each measured like
+/// The thickness at `n` area-uniform surface samples (seeded), each measured like
 /// [`local_thickness`] but about its exact face normal, so that coarse meshes whose vertices all
-/// sit on edges are measured on their faces; `None` if no ray hits.
-pub fn sampled_median_thickness(
-    mesh: &TriMesh,
-    bvh: &TriangleBvh,
-    n: usize,
-    seed: u64,
-) -> Option<f64> {
-    median(&mut sampled_depths(mesh, bvh, n, seed))
+/// sit on edges are measured on their faces; samples whose rays all miss are left out. Measured
+/// once, read as a median or a quantile.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampledThickness {
+    /// The finite depths, ascending.
+    sorted: Vec<f64>,
 }
 
-/// The `q` quantile (nearest rank, the smallest value with at least a fraction `q` of the
-/// values at or below it; `q` clamped to [0, 1]) of the thickness over `n` area-uniform surface
-/// samples (seeded), measured as [`sampled_median_thickness`] does: the thickness below which
-/// about a fraction `q` of the measured surface lies (samples whose rays all miss do not
-/// count). `None` if no ray hits.
-pub fn sampled_thickness_quantile(
-    mesh: &TriMesh,
-    bvh: &TriangleBvh,
-    n: usize,
-    seed: u64,
-    q: f64,
-) -> Option<f64> {
-    let mut depths = sampled_depths(mesh, bvh, n, seed);
-    depths.sort_by(f64::total_cmp);
-    let rank = (q.clamp(0.0, 1.0) * depths.len() as f64).ceil() as usize;
-    depths.get(rank.saturating_sub(1)).copied()
-}
+impl SampledThickness {
+    /// Casts the rays of `n` seeded samples of `mesh` (closed, outward) against `bvh`.
+    pub fn measure(mesh: &TriMesh, bvh: &TriangleBvh, n: usize, seed: u64) -> Self {
+        let offset = origin_offset(mesh);
+        let mut sorted: Vec<f64> = sample_surface(mesh, n, seed)
+            .par_iter()
+            .map(|s| inward_depth(bvh, s.point, s.normal, offset))
+            .filter(|d| d.is_finite())
+            .collect();
+        sorted.sort_by(f64::total_cmp);
+        Self { sorted }
+    }
 
-/// The finite inward depths at `n` area-uniform samples (seeded), each about its face normal.
-fn sampled_depths(mesh: &TriMesh, bvh: &TriangleBvh, n: usize, seed: u64) -> Vec<f64> {
-    let offset = origin_offset(mesh);
-    sample_surface(mesh, n, seed)
-        .par_iter()
-        .map(|s| inward_depth(bvh, s.point, s.normal, offset))
-        .filter(|d| d.is_finite())
-        .collect()
+    /// Median thickness (mean of the middle two for an even count); `None` if no ray hit.
+    pub fn median(&self) -> Option<f64> {
+        median_of_sorted(&self.sorted)
+    }
+
+    /// The `q` quantile (nearest rank, the smallest value with at least a fraction `q` of the
+    /// values at or below it; `q` clamped to [0, 1]): the thickness below which about a fraction
+    /// `q` of the measured surface lies. `None` if no ray hit.
+    pub fn quantile(&self, q: f64) -> Option<f64> {
+        let rank = (q.clamp(0.0, 1.0) * self.sorted.len() as f64).ceil() as usize;
+        self.sorted.get(rank.saturating_sub(1)).copied()
+    }
 }
 
 /// Distance by which ray origins are moved inward.
@@ -129,14 +126,19 @@ fn cone(dir: DVec3) -> impl Iterator<Item = DVec3> {
 
 /// Median (mean of the middle two for an even count) of `values`, reordering them.
 fn median(values: &mut [f64]) -> Option<f64> {
-    if values.is_empty() {
+    values.sort_by(f64::total_cmp);
+    median_of_sorted(values)
+}
+
+/// Median (mean of the middle two for an even count) of ascending `sorted`.
+fn median_of_sorted(sorted: &[f64]) -> Option<f64> {
+    if sorted.is_empty() {
         return None;
     }
-    values.sort_by(f64::total_cmp);
-    let m = values.len() / 2;
-    Some(if values.len() % 2 == 1 {
-        values[m]
+    let m = sorted.len() / 2;
+    Some(if sorted.len() % 2 == 1 {
+        sorted[m]
     } else {
-        0.5 * (values[m - 1] + values[m])
+        0.5 * (sorted[m - 1] + sorted[m])
     })
 }

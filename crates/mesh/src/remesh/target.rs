@@ -1,6 +1,6 @@
 //! The default target edge length and the accuracy rule that refines it.
 
-use crate::geometry::{hausdorff_sampled, sampled_median_thickness, sampled_thickness_quantile, TriangleBvh};
+use crate::geometry::{hausdorff_sampled, SampledThickness, TriangleBvh};
 use crate::TriMesh;
 
 /// Surface samples used to measure the median thickness.
@@ -43,9 +43,10 @@ const THIN_MEMBER_MAX_REFINEMENT: f64 = 3.0;
 /// which ends at 4.5 instead of 4.6; its study gives 4).
 pub fn default_target_length(mesh: &TriMesh, surface: &TriangleBvh) -> f64 {
     let diag = diagonal(mesh);
-    let typical = sampled_median_thickness(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
-        .map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
-    let thin = thin_member_thickness(mesh, surface)
+    let samples = thickness_samples(mesh, surface);
+    let typical = samples.median().map_or_else(|| mesh.mean_edge_length(), |t| t / EDGES_ACROSS_THICKNESS);
+    let thin = samples
+        .quantile(THIN_MEMBER_QUANTILE)
         .map_or(typical, |t| (t / EDGES_ACROSS_THIN_MEMBERS).max(typical / THIN_MEMBER_MAX_REFINEMENT));
     typical.min(thin).clamp(shortest_default_length(mesh), diag / 20.0)
 }
@@ -57,7 +58,12 @@ const THIN_MEMBER_QUANTILE: f64 = 0.05;
 /// samples [`default_target_length`] measures its median on (so the two compare), which bounds
 /// the default length; `None` if no ray hits.
 pub fn thin_member_thickness(mesh: &TriMesh, surface: &TriangleBvh) -> Option<f64> {
-    sampled_thickness_quantile(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED, THIN_MEMBER_QUANTILE)
+    thickness_samples(mesh, surface).quantile(THIN_MEMBER_QUANTILE)
+}
+
+/// The thickness samples the default rule reads (fixed count and seed).
+fn thickness_samples(mesh: &TriMesh, surface: &TriangleBvh) -> SampledThickness {
+    SampledThickness::measure(mesh, surface, THICKNESS_SAMPLES, THICKNESS_SEED)
 }
 
 /// Shortest length the default rule and its refinement use: diagonal / 2000.
