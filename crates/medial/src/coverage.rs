@@ -6,11 +6,11 @@
 //! remesher's default edge) is undersampled in the sense of Amenta and Bern's epsilon-sampling:
 //! the Delaunay balls of its samples bulge out of it, so every Voronoi face around it has an
 //! outside vertex and none is selected, and the welded surface misses the member (3 % of the
-//! diagonal on the top3d cantilever at a 0.61 mm edge). Its inner poles are still inside (the power crust's poles
-//! approximate the medial axis under weaker sampling conditions than the Voronoi faces do), so
-//! they fill the gap: one vertex per distinct pole (shared with the subcomplex when it is already
-//! one of its vertices), and the surface edges between two uncovered samples become isolated
-//! medial edges between their poles, a curve along the member. The containment test keeps
+//! diagonal on the top3d cantilever at a 0.61 mm edge). Its inner poles are still inside (the
+//! power crust's poles approximate the medial axis under weaker sampling conditions than the
+//! Voronoi faces do), so they fill the gap: one vertex per distinct pole (shared with the
+//! subcomplex when it is already one of its vertices), and the surface edges between two
+//! uncovered samples become isolated medial edges between their poles, a curve along the member. The containment test keeps
 //! degenerate medial axes clean: the poles of a sphere scatter around its centre after
 //! pre-smoothing, but each pole ball lies inside the welded centre balls, so none is added.
 
