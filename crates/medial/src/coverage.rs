@@ -10,9 +10,10 @@
 //! power crust's poles approximate the medial axis under weaker sampling conditions than the
 //! Voronoi faces do), so they fill the gap: one vertex per distinct pole (shared with the
 //! subcomplex when it is already one of its vertices), and the surface edges between two
-//! uncovered samples become isolated medial edges between their poles, a curve along the member. The containment test keeps
-//! degenerate medial axes clean: the poles of a sphere scatter around its centre after
-//! pre-smoothing, but each pole ball lies inside the welded centre balls, so none is added.
+//! uncovered samples become isolated medial edges between their poles, a curve along the member.
+//! The containment test keeps degenerate medial axes clean: the poles of a sphere scatter around
+//! its centre after pre-smoothing, but each pole ball lies inside the welded centre balls, so
+//! none is added.
 
 use rayon::prelude::*;
 
