@@ -95,21 +95,23 @@ pub(crate) fn wedges(mesh: &PolyMesh, adj: &Adjacency) -> Wedges {
             }
             continue;
         }
-        let sorted = sorted_around(mesh, p[a as usize], p[b as usize], faces);
-        let t = (p[b as usize] - p[a as usize]).normalize_or_zero();
+        let sorted = sorted_around(mesh, &face_normal, a, b, faces);
         for i in 0..sorted.len() {
-            let (fi, ui) = sorted[i];
-            let (fj, uj) = sorted[(i + 1) % sorted.len()];
-            // The wedge swept counter-clockwise about t from face fi to face fj.
-            let si = if face_normal[fi as usize].dot(t.cross(ui)) > 0.0 {
+            let (fi, fj) = (sorted[i], sorted[(i + 1) % sorted.len()]);
+            // The wedge swept counter-clockwise about b - a from face fi to face fj. The
+            // direction into a face lies left of the edge as the face winds it (see
+            // `sorted_around`), so the side facing the sweep is fi's top when fi runs a -> b and
+            // the side facing back is fj's top when fj runs b -> a: the joined sides wind the
+            // edge oppositely (an oriented solid) whatever the faces' shapes.
+            let si = if runs_from(&mesh.faces[fi as usize], a, b) {
                 TOP
             } else {
                 BOTTOM
             };
-            let sj = if face_normal[fj as usize].dot(uj.cross(t)) > 0.0 {
-                TOP
-            } else {
+            let sj = if runs_from(&mesh.faces[fj as usize], a, b) {
                 BOTTOM
+            } else {
+                TOP
             };
             for v in [a, b] {
                 let (x, y) = (side_corner(fi, v, si), side_corner(fj, v, sj));
@@ -169,23 +171,36 @@ pub(crate) fn runs_from(face: &[u32], a: u32, b: u32) -> bool {
     (0..n).any(|k| face[k] == a && face[(k + 1) % n] == b)
 }
 
-/// The faces on edge `a b` sorted counter-clockwise about `b - a`, each with its unit direction
-/// from the edge into the face (perpendicular to the edge); ties broken by face index.
-fn sorted_around(mesh: &PolyMesh, a: DVec3, b: DVec3, faces: &[u32]) -> Vec<(u32, DVec3)> {
-    let t = (b - a).normalize_or_zero();
+/// The faces on edge `a b` sorted counter-clockwise about `b - a` by the direction from the
+/// edge into each face, perpendicular to the edge: towards the face's centroid where that lies
+/// on the face's side of the edge (to the left as the face winds it, about its unit normal
+/// `face_normal`), else (a face concave at an end of the edge, whose centroid lies beyond the
+/// edge) along that left direction. Ties broken by face index.
+fn sorted_around(
+    mesh: &PolyMesh,
+    face_normal: &[DVec3],
+    a: u32,
+    b: u32,
+    faces: &[u32],
+) -> Vec<u32> {
+    let p = &mesh.positions;
+    let t = (p[b as usize] - p[a as usize]).normalize_or_zero();
     let into = |f: u32| {
         let face = &mesh.faces[f as usize];
-        let centroid = face
-            .iter()
-            .map(|&v| mesh.positions[v as usize])
-            .sum::<DVec3>()
-            / face.len() as f64;
-        let d = centroid - a;
-        (d - t * t.dot(d)).normalize_or_zero()
+        let along = if runs_from(face, a, b) { t } else { -t };
+        let left = face_normal[f as usize].cross(along).normalize_or_zero();
+        let centroid = face.iter().map(|&v| p[v as usize]).sum::<DVec3>() / face.len() as f64;
+        let d = centroid - p[a as usize];
+        let towards = (d - t * t.dot(d)).normalize_or_zero();
+        if towards.dot(left) > 0.0 {
+            towards
+        } else {
+            left
+        }
     };
     let e1 = into(faces[0]);
     let e2 = t.cross(e1);
-    let mut sorted: Vec<(f64, u32, DVec3)> = faces
+    let mut sorted: Vec<(f64, u32)> = faces
         .iter()
         .map(|&f| {
             let u = into(f);
@@ -194,9 +209,9 @@ fn sorted_around(mesh: &PolyMesh, a: DVec3, b: DVec3, faces: &[u32]) -> Vec<(u32
             } else {
                 u.dot(e2).atan2(u.dot(e1)).rem_euclid(std::f64::consts::TAU)
             };
-            (angle, f, u)
+            (angle, f)
         })
         .collect();
     sorted.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-    sorted.into_iter().map(|(_, f, u)| (f, u)).collect()
+    sorted.into_iter().map(|(_, f)| f).collect()
 }

@@ -231,3 +231,83 @@ fn outline_rims_short_of_a_design_box_face_reach_out_to_it() {
     assert!(lo.cmpge(glam::DVec3::ZERO).all() && hi.cmple(glam::DVec3::new(100.0, 60.0, 6.0)).all());
     assert!(lo.x < 0.01 && hi.x > 99.99 && lo.y < 0.01 && hi.y > 59.99, "{lo} {hi}");
 }
+
+/// Two unit quads in z = 0 (vertices 0..6: y = 0 row, then y = 1 row) and a fin standing on
+/// their shared edge 1-4 (from rim to rim) in the plane x = 1: a concave quad, ccw about +x,
+/// whose reflex corner is at vertex 4 and whose far part lies below z = 0 beyond y = 1, so its
+/// centroid is on the other side of the edge than the fin's interior there (the GE bracket's
+/// sliver face 207 on the junction edge 16-105). Radius 0.1, one group.
+fn strip_with_concave_fin() -> medialcad_cage::Cage {
+    let mut positions: Vec<glam::DVec3> = (0..2)
+        .flat_map(|y| (0..3).map(move |x| glam::DVec3::new(x as f64, y as f64, 0.0)))
+        .collect();
+    positions.extend([
+        glam::DVec3::new(1.0, 2.5, -2.0),
+        glam::DVec3::new(1.0, 1.5, 0.8),
+    ]);
+    let faces = vec![vec![0, 1, 4, 3], vec![1, 2, 5, 4], vec![1, 4, 6, 7]];
+    let n = positions.len();
+    medialcad_cage::Cage {
+        mesh: medialcad_mesh::PolyMesh {
+            positions,
+            face_group: vec![0; faces.len()],
+            faces,
+            group_names: vec!["sheet".into()],
+        },
+        radii: vec![0.1; n],
+        vertex_group: vec![0; n],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_concave_fin_on_a_junction_edge_between_rims_dilates_to_one_closed_solid() {
+    let cage = strip_with_concave_fin();
+    let fin = &cage.mesh.faces[2];
+    let p = |k: usize| cage.mesh.positions[fin[k] as usize];
+    // Shoelace area of the fin in (y, z), counter-clockwise about +x; its vertex mean lies
+    // below the edge (z < 0) although its interior along the edge lies above it.
+    let fin_area = 0.5
+        * (0..4)
+            .map(|k| p(k).y * p((k + 1) % 4).z - p((k + 1) % 4).y * p(k).z)
+            .sum::<f64>();
+    assert!(fin_area > 0.0 && (0..4).map(|k| p(k).z).sum::<f64>() < 0.0);
+    let solid = build_solid(&cage, &equal_area()).expect("solid");
+    assert!(solid.repairs.is_empty(), "{:?}", solid.repairs);
+    assert_closed_oriented(&solid.control);
+    assert_eq!(euler(&solid.control), 2);
+    // At both ends of the junction edge (x = 1, z = 0) one offset vertex per wedge, r from the
+    // faces of that wedge: above the strip on either side of the fin, and below the strip.
+    let r = 0.1;
+    for (v, y) in [(1, 0.0), (4, 1.0)] {
+        let offsets: Vec<_> = (0..solid.control.positions.len())
+            .filter(|&c| solid.cage_vertex[c] == v)
+            .map(|c| solid.control.positions[c])
+            .collect();
+        for wedge in [
+            glam::DVec3::new(1.0 - r, y, r),
+            glam::DVec3::new(1.0 + r, y, r),
+            glam::DVec3::new(1.0, y, -r),
+        ] {
+            assert!(
+                offsets.iter().any(|o| o.distance(wedge) < 1e-9),
+                "no offset vertex at {wedge} among {offsets:?}"
+            );
+        }
+    }
+    // The fin adds volume to the strip's solid (a side joined to the wrong wedge would turn
+    // part of it inside out), at most its slab of thickness 2r plus an end of area 2r^2
+    // (equal-area rims) along its outline.
+    let mut strip = cage.clone();
+    strip.mesh.faces.pop();
+    strip.mesh.face_group.pop();
+    let volume = |s: &medialcad_solid::Solid| s.limit_surface().triangulate().signed_volume();
+    let strip_volume = volume(&build_solid(&strip, &equal_area()).expect("strip solid"));
+    let fin_perimeter: f64 = (0..4).map(|k| p(k).distance(p((k + 1) % 4))).sum();
+    let fin_bound = 2.0 * r * fin_area + 2.0 * r * r * fin_perimeter;
+    let added = volume(&solid) - strip_volume;
+    eprintln!(
+        "concave fin: adds {added:.4} to the strip's {strip_volume:.4}, at most {fin_bound:.4}"
+    );
+    assert!(added > 0.0 && added < fin_bound, "{added} vs {fin_bound}");
+}
