@@ -6,7 +6,8 @@
 //! prints where each distance is found and the cage's notes (holes meshed over, rim vertices
 //! moved, sheets not meshed).
 //! Writes `reports/cage_acceptance.csv`. Run: `cargo run --release -p medialcad-cage --example
-//! cage_report [FILE...]`.
+//! cage_report [--edge-length L] [FILE...]` (`--edge-length`: the remesh's target edge for every
+//! case instead of the default rule, to see how the cage responds to its samples).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -20,7 +21,14 @@ use medialcad_mesh::remesh::{isotropic_remesh, RemeshOptions};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let mut inputs: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let mut remesh_options = RemeshOptions::default();
+    if let Some(i) = args.iter().position(|a| a == "--edge-length") {
+        let length = args.get(i + 1).ok_or("--edge-length needs a length")?.parse::<f64>()?;
+        remesh_options.target_edge_length = Some(length);
+        args.drain(i..i + 2);
+    }
+    let mut inputs: Vec<PathBuf> = args.into_iter().map(PathBuf::from).collect();
     if inputs.is_empty() {
         inputs.push(root.join("tests/data/cantilever_top3d/cantilever_60x4x20.stl"));
         inputs.extend(["30", "40", "69", "252", "440", "631"].map(|d| root.join(format!("tests/data/simjeb/{d}.obj"))));
@@ -30,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let name = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
         let raw = read_tri_mesh(path)?;
         let (repaired, _) = check_and_repair(&raw, &RepairOptions::default())?;
-        let remeshed = isotropic_remesh(&repaired, &RemeshOptions::default())?.mesh;
+        let remeshed = isotropic_remesh(&repaired, &remesh_options)?.mesh;
         let medial = medial_axis(&remeshed, &MedialOptions::default(), &NoProgress)?.medial;
         let start = Instant::now();
         let cage = match build_cage(&medial, &remeshed, &CageOptions::default(), &NoProgress) {

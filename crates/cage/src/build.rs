@@ -60,10 +60,10 @@ use crate::doublets::remove_doublets;
 use crate::intersect::{drop_crossing_faces, drop_faces_outside};
 use crate::join::{join_pieces, JoinOptions};
 use crate::radii::{map_radii, RadiusOptions};
-use crate::sheet_cage::sheet_quads;
+use crate::sheet_cage::{sheet_quads, BudgetSearch};
 use crate::sheets::{segment_sheets, segment_sheets_linked, Link, Segmentation};
 use crate::tubes::{least_variance_direction, skeleton, strips};
-use crate::types::{RimHint, UnmeshedSheet};
+use crate::types::{OverBudget, RimHint, UnmeshedSheet};
 use crate::{Cage, CageError};
 
 /// How large the cage is.
@@ -109,6 +109,14 @@ pub struct CageOptions {
     pub corner_angle_deg: f64,
     /// The Q-MAT edge collapse (see [`crate::qmat`]).
     pub qmat: QmatOptions,
+    /// Sheet path: the smallest angle (degrees) to which each sheet's triangulation is refined
+    /// before its triangles are paired into quads (Ruppert refinement, [`crate::quads`]; 30 as
+    /// spade's default). On a coarse loop with notches and short segments it adds points
+    /// whatever the quad edge (SimJEB 252's folded base sheet keeps 98 quads from a 25 to a 37 mm
+    /// edge), so once a coarser edge no longer lowers the face count the budget search lowers it
+    /// to Ruppert's 20 degrees (the analytic frame: 209 faces for a budget of 146 before, 145
+    /// now; GE and the SimJEB designs at the default keep their cages).
+    pub quad_min_angle_deg: f64,
     /// Q-MAT path: two triangles folding by more than this (degrees) are not paired into a quad.
     pub quad_max_fold_deg: f64,
     /// Q-MAT path: two triangles are not paired when a corner of their quad is further off 90
@@ -149,6 +157,7 @@ impl Default for CageOptions {
             curve_smoothing_iterations: 10,
             corner_angle_deg: 50.0,
             qmat: QmatOptions::default(),
+            quad_min_angle_deg: 30.0,
             quad_max_fold_deg: 40.0,
             quad_max_deviation_deg: 60.0,
             tube_prune_scale: 3.0,
@@ -179,14 +188,29 @@ pub struct WideSegmentation {
 /// and chooses between the two paths, see the module docs): all-quad sheets whose rims follow
 /// the medial rims and whose junction curves are shared edges, one radius group per sheet
 /// (`sheet0`, largest first), then tube strips (`tube0`, ...) for the curve-like rest; radii
-/// mapped from the pruned medial mesh as in section 3.4.2.
+/// mapped from the pruned medial mesh as in section 3.4.2. A face budget that no cage meets is
+/// recorded in [`Cage::over_budget`] (and reported by [`crate::cage_notes`]).
 pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) -> Result<Cage, CageError> {
     if medial.is_empty() {
         return Err(CageError::EmptyMedial);
     }
-    if let Some(cage) = slab_cage(surface, options, progress)? {
-        return Ok(cage);
-    }
+    let budget = match options.size {
+        CageSize::Auto => Some(auto_budget(options, surface)),
+        CageSize::EdgeLength(_) => None,
+        CageSize::Faces(n) => Some(n),
+    };
+    let mut cage = match slab_cage(surface, options, progress)? {
+        Some(cage) => cage,
+        None => medial_cage(medial, surface, options, budget, progress)?,
+    };
+    let faces = cage.mesh.faces.len();
+    cage.over_budget = budget.filter(|&n| faces > n).map(|budget| OverBudget { faces, budget, automatic: options.size == CageSize::Auto });
+    Ok(cage)
+}
+
+/// The cage of the medial path (the module docs): pruned, segmented both ways, the paths'
+/// cages of each segmentation, the one of [`choose`].
+fn medial_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions, budget: Option<usize>, progress: &dyn Progress) -> Result<Cage, CageError> {
     progress.begin("prune and segment", None);
     let pruned = prune_medial(medial, &options.prune);
     let fold = options.max_fold_deg.to_radians();
@@ -199,11 +223,6 @@ pub fn build_cage(medial: &MedialMesh, surface: &TriMesh, options: &CageOptions,
         }
     }
     progress.end();
-    let budget = match options.size {
-        CageSize::Auto => Some(auto_budget(options, surface)),
-        CageSize::EdgeLength(_) => None,
-        CageSize::Faces(n) => Some(n),
-    };
     let mut cages = Vec::new();
     for (k, segmentation) in segmentations.iter().enumerate() {
         match segmentation_cages(&pruned, segmentation, surface, options, budget, progress) {
@@ -242,6 +261,7 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
     let mut sized = options.clone();
     let (mut sheet_cage, mut edge);
     let mut attempts = 0;
+    let mut search = BudgetSearch::default();
     loop {
         let (path, e) = sheet_quads(pruned, segmentation, curves, surface.triangles.len(), &sized, progress)?;
         let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
@@ -253,7 +273,10 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
         }
         let faces = sheet_cage.as_ref().map_or(0, |c| c.mesh.faces.len());
         match budget {
-            Some(n) if faces > n && attempts < BUDGET_ATTEMPTS => sized.size = CageSize::EdgeLength(edge * coarsening(faces, n)),
+            Some(n) if faces > n && attempts < BUDGET_ATTEMPTS => {
+                let (next, min_angle) = search.next(edge, faces, n, sized.quad_min_angle_deg);
+                (sized.size, sized.quad_min_angle_deg) = (CageSize::EdgeLength(next), min_angle);
+            }
             _ => break,
         }
         attempts += 1;
@@ -291,13 +314,6 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
 /// Rebuilds of a path to fit the face budget (the count after repair and bridges is known only
 /// once they are made).
 const BUDGET_ATTEMPTS: usize = 6;
-
-/// Factor on the quad edge length for a cage of `faces` faces to fit `budget`: sheet quads scale
-/// with the inverse square of the edge, tube strips with its inverse, bridges not at all, so the
-/// square root (the sheets' factor) is taken with a margin.
-fn coarsening(faces: usize, budget: usize) -> f64 {
-    1.05 * (faces as f64 / budget.max(1) as f64).sqrt()
-}
 
 /// The cage of a path's quads: faces spanning empty space and crossing faces dropped
 /// ([`crate::intersect`]), doublets merged, radii mapped from the pruned medial mesh, pieces
@@ -368,7 +384,8 @@ fn choose(mut cages: Vec<Cage>, surface: &TriMesh, budget: Option<usize>, progre
     progress.begin("choose the cage", None);
     let mut best = (f64::INFINITY, 0);
     for (i, cage) in cages.iter().enumerate() {
-        let d = cage_hausdorff(cage, surface, &HausdorffOptions::default())?.max;
+        let h = cage_hausdorff(cage, surface, &HausdorffOptions::default())?;
+        let d = h.max;
         if d < best.0 {
             best = (d, i);
         }

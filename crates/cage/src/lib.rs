@@ -47,6 +47,6 @@ pub use error::CageError;
 pub use hausdorff::{cage_hausdorff, HausdorffOptions, SweptHausdorff};
 pub use radii::{map_radii, RadiusOptions};
 pub use stats::{cage_notes, cage_stats, CageStats};
-pub use types::{Cage, FilledHole, RimMove, ThinFlap, UnmeshedSheet};
+pub use types::{Cage, FilledHole, OverBudget, RimMove, ThinFlap, UnmeshedSheet};
 pub use user::read_user_cage;
 pub use write::write_cage;

@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use glam::DVec2;
 use medialcad_mesh::smooth::laplacian_smooth;
 use spade::handles::FixedVertexHandle;
-use spade::{ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
+use spade::{AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation};
 
 /// A planar quad mesh whose first vertices are the given boundary points, in order.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -36,23 +36,30 @@ pub struct Untangled {
 }
 
 /// Meshes the region inside `loops` (closed polygons over `points`, even-odd rule) with
-/// triangles of area at most `max_area` before pairing; `midpoint(a, b)` returns the position of
-/// the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Points that
+/// triangles of area at most `max_area` and, where the loops allow, no angle below `min_angle`
+/// degrees (Ruppert refinement; 0: by size alone) before pairing; `midpoint(a, b)` returns the
+/// position of the vertex to put on boundary segment `a-b` (e.g. the curve point between them). Points that
 /// make the loops cross are left off them first ([`untangle_loops`], never the points flagged in
 /// `keep`); the hole loops it drops are listed in [`PlanarQuads::filled_holes`]. Returns `None`
 /// when the loops still cannot be triangulated.
-pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], keep: &[bool], max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
-    mesh_untangled(points, untangle_loops(points, loops, keep), max_area, midpoint).or_else(|| {
+pub fn mesh_domain(points: &[DVec2], loops: &[Vec<u32>], keep: &[bool], max_area: f64, min_angle: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
+    let refinement = RefinementParameters::<f64>::new()
+        .with_max_allowed_area(max_area)
+        .with_angle_limit(AngleLimit::from_deg(min_angle))
+        .keep_constraint_edges()
+        .exclude_outer_faces(true)
+        .with_max_additional_vertices(20 * points.len() + 1000);
+    mesh_untangled(points, untangle_loops(points, loops, keep), &refinement, midpoint).or_else(|| {
         // Loops that cross through kept points only: leaving one of them off (the other sheets
         // on it then meet this one at a vertex it lacks) beats failing the sheet, which drops
         // it to the tubes (SimJEB 40 and 440 lose sheets: proposal to balls 2.6 -> 5.0 % and
         // 2.0 -> 6.5 % of the diagonal).
-        (!keep.is_empty()).then(|| mesh_untangled(points, untangle_loops(points, loops, &[]), max_area, midpoint)).flatten()
+        (!keep.is_empty()).then(|| mesh_untangled(points, untangle_loops(points, loops, &[]), &refinement, midpoint)).flatten()
     })
 }
 
-/// [`mesh_domain`] of loops already untangled.
-fn mesh_untangled(points: &[DVec2], untangled: Untangled, max_area: f64, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
+/// [`mesh_domain`] of loops already untangled, refined with `refinement`.
+fn mesh_untangled(points: &[DVec2], untangled: Untangled, refinement: &RefinementParameters<f64>, midpoint: &dyn Fn(u32, u32) -> DVec2) -> Option<PlanarQuads> {
     let vertices: Vec<Point2<f64>> = points.iter().map(|p| Point2::new(p.x, p.y)).collect();
     let loops = &untangled.loops;
     let mut edges = Vec::new();
@@ -66,12 +73,7 @@ fn mesh_untangled(points: &[DVec2], untangled: Untangled, max_area: f64, midpoin
     if conflicts > 0 || cdt.num_vertices() != points.len() {
         return None;
     }
-    let params = RefinementParameters::<f64>::new()
-        .with_max_allowed_area(max_area)
-        .keep_constraint_edges()
-        .exclude_outer_faces(true)
-        .with_max_additional_vertices(20 * points.len() + 1000);
-    cdt.refine(params);
+    cdt.refine(refinement.clone());
     let positions: Vec<DVec2> = cdt.vertices().map(|v| DVec2::new(v.position().x, v.position().y)).collect();
     let polygons: Vec<Vec<DVec2>> = loops.iter().map(|lp| lp.iter().map(|&i| points[i as usize]).collect()).collect();
     let mut triangles: Vec<[u32; 3]> = cdt

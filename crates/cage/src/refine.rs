@@ -61,5 +61,6 @@ pub(crate) fn refine(cage: &Cage) -> Cage {
         rim_moves: cage.rim_moves.clone(),
         thin_flaps: cage.thin_flaps.clone(),
         unmeshed_sheets: cage.unmeshed_sheets.clone(),
+        over_budget: cage.over_budget,
     }
 }

@@ -48,18 +48,50 @@ pub(crate) fn sheet_quads(pruned: &MedialMesh, segmentation: &Segmentation, curv
         other => return Err(CageError::InvalidOption(format!("cage size {other:?}"))),
     };
     progress.begin("quad meshing", Some(segmentation.sheets.len() as u64));
-    let mut built = assemble(pruned, segmentation, curves, edge, options, progress);
+    let mut min_angle = options.quad_min_angle_deg;
+    let mut built = assemble(pruned, segmentation, curves, edge, min_angle, options, progress);
+    let mut search = BudgetSearch::default();
     for _ in 0..4 {
         match budget {
             Some(n) if built.mesh.faces.len() > n => {
-                edge *= 1.05 * (built.mesh.faces.len() as f64 / n as f64).sqrt();
-                built = assemble(pruned, segmentation, curves, edge, options, progress);
+                (edge, min_angle) = search.next(edge, built.mesh.faces.len(), n, min_angle);
+                built = assemble(pruned, segmentation, curves, edge, min_angle, options, progress);
             }
             _ => break,
         }
     }
     progress.end();
     Ok((built, edge))
+}
+
+/// The angle bound (degrees) below which Ruppert's refinement provably terminates (20.7 degrees;
+/// Ruppert 1995, Shewchuk 2002), rounded down: the face-budget search's fallback.
+const RUPPERT_MIN_ANGLE_DEG: f64 = 20.0;
+
+/// The rebuilds of a face-budget search: quads coarsened while that lowers the face count;
+/// once a coarser edge gives no fewer faces (the angle refinement holds the count up, see
+/// [`CageOptions::quad_min_angle_deg`]), the same edge again with the angle bound lowered to
+/// [`RUPPERT_MIN_ANGLE_DEG`].
+#[derive(Debug, Default)]
+pub(crate) struct BudgetSearch {
+    previous: Option<usize>,
+}
+
+impl BudgetSearch {
+    /// The quad edge and angle bound of the rebuild after one at `edge` and `min_angle` that
+    /// gave `faces` faces, more than `budget`.
+    pub(crate) fn next(&mut self, edge: f64, faces: usize, budget: usize, min_angle: f64) -> (f64, f64) {
+        let stalled = self.previous.is_some_and(|p| faces >= p) && min_angle > RUPPERT_MIN_ANGLE_DEG;
+        self.previous = Some(faces);
+        if stalled { (edge, RUPPERT_MIN_ANGLE_DEG) } else { (edge * coarsening(faces, budget), min_angle) }
+    }
+}
+
+/// Factor on the quad edge length for a cage of `faces` faces to fit `budget`: sheet quads scale
+/// with the inverse square of the edge, tube strips with its inverse, bridges not at all, so the
+/// square root (the sheets' factor) is taken with a margin.
+fn coarsening(faces: usize, budget: usize) -> f64 {
+    1.05 * (faces as f64 / budget.max(1) as f64).sqrt()
 }
 
 /// Cage vertices under construction with their radius groups.
@@ -135,10 +167,10 @@ pub(crate) struct Assembled {
     pub filled_holes: Vec<FilledHole>,
 }
 
-/// Builds every sheet's quads at quad edge length `edge`, one group per meshed sheet; a sheet
-/// whose loops cannot be triangulated in its mean plane is left to the tubes, and reported
-/// ([`UnmeshedSheet`]).
-fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64, options: &CageOptions, progress: &dyn Progress) -> Assembled {
+/// Builds every sheet's quads at quad edge length `edge` (triangulations refined to `min_angle`
+/// degrees before pairing), one group per meshed sheet; a sheet whose loops cannot be
+/// triangulated in its mean plane is left to the tubes, and reported ([`UnmeshedSheet`]).
+fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64, min_angle: f64, options: &CageOptions, progress: &dyn Progress) -> Assembled {
     let mut out = Vertices::default();
     let mut chain_ids: BTreeMap<u32, Vec<u32>> = BTreeMap::new();
     let mut chain_segments: BTreeMap<u32, usize> = BTreeMap::new();
@@ -211,7 +243,7 @@ fn assemble(medial: &MedialMesh, seg: &Segmentation, curves: &Curves, edge: f64,
         }
         // The points other sheets share stay on the loops: the chains' and the curve nodes.
         let shared: BTreeSet<u32> = chain_ids.values().flatten().chain(out.nodes.values()).copied().collect();
-        match mesh_sheet(medial, sheet, &fine_loops, &shared, edge, g, &mut out) {
+        match mesh_sheet(medial, sheet, &fine_loops, &shared, edge, min_angle, g, &mut out) {
             Ok((quads, holes)) => {
                 face_group.extend(std::iter::repeat_n(g, quads.len()));
                 faces.extend(quads);
@@ -260,11 +292,12 @@ fn kept_loops<'a>(sheet: &Sheet, loops: &'a [Vec<Piece>], min_hole_area: f64) ->
 }
 
 /// Quad-meshes one sheet inside its fine loops (cage vertex ids; even positions are the coarse
-/// points; the `shared` ids stay on them) in the sheet's mean plane and lifts new vertices onto
+/// points; the `shared` ids stay on them) in the sheet's mean plane (triangles of side about
+/// `edge` and angles down to `min_angle` degrees before pairing) and lifts new vertices onto
 /// the sheet; returns the quads and the hole loops meshed over (centroid, area in the plane), or
 /// why the sheet cannot be meshed.
-#[allow(clippy::type_complexity)]
-fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), &'static str> {
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], shared: &BTreeSet<u32>, edge: f64, min_angle: f64, s: u32, out: &mut Vertices) -> Result<(Vec<Vec<u32>>, Vec<(DVec3, f64)>), &'static str> {
     let normal = mean_normal(&medial.centres, &sheet.triangles);
     if normal == DVec3::ZERO {
         return Err("the sheet has no area");
@@ -302,7 +335,7 @@ fn mesh_sheet(medial: &MedialMesh, sheet: &Sheet, fine_loops: &[Vec<u32>], share
         None => 0.5 * (points[a as usize] + points[b as usize]),
     };
     let keep: Vec<bool> = coarse.iter().map(|id| shared.contains(id)).collect();
-    let planar = mesh_domain(&points, &loops, &keep, 3f64.sqrt() * edge * edge, &midpoint)
+    let planar = mesh_domain(&points, &loops, &keep, 3f64.sqrt() * edge * edge, min_angle, &midpoint)
         .ok_or("its boundary loops overlap in the sheet's mean plane")?;
     let holes = planar
         .filled_holes

@@ -43,6 +43,10 @@ pub struct CageStats {
     /// there is none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub unmeshed_sheets: Vec<crate::types::UnmeshedSheet>,
+    /// The face budget the cage exceeds (see [`crate::types::OverBudget`]; not written when it
+    /// meets it).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub over_budget: Option<crate::types::OverBudget>,
 }
 
 /// The figures of `cage`.
@@ -69,6 +73,7 @@ pub fn cage_stats(cage: &Cage) -> CageStats {
         rim_moves: cage.rim_moves.clone(),
         thin_flaps: cage.thin_flaps.clone(),
         unmeshed_sheets: cage.unmeshed_sheets.clone(),
+        over_budget: cage.over_budget,
     }
 }
 
@@ -114,6 +119,13 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
         notes.push(format!(
             "a medial sheet (area {:.1}, mean radius {:.2}, about [{:.2}, {:.2}, {:.2}]) could not be quad-meshed ({}): {fate}, so the reconstruction may be weaker there than the proposal (a user-made cage can replace it)",
             t.area, t.mean_radius, t.centre[0], t.centre[1], t.centre[2], t.reason
+        ));
+    }
+    if let Some(b) = cage.over_budget {
+        let asked = if b.automatic { format!("the automatic budget of {} (a share of the remeshed triangles)", b.budget) } else { format!("the {} asked for", b.budget) };
+        notes.push(format!(
+            "the cage has {} faces, more than {asked}: the fewest the automatic cage reached on this medial surface (coarser quads stop lowering the count once each sheet loop and tube strip is down to a few faces); a user-made cage (--cage) can be smaller",
+            b.faces
         ));
     }
     notes

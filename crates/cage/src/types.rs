@@ -11,7 +11,7 @@ use medialcad_mesh::PolyMesh;
 /// groups whose rims the cage stage sets (see [`RimHint`]); `filled_holes` lists the holes of
 /// the medial sheets that the cage covers (see [`FilledHole`]), `rim_moves` the rim vertices
 /// moved off the outline, `thin_flaps` the material a slab cage leaves out, `unmeshed_sheets`
-/// the sheets the quad meshing failed on.
+/// the sheets the quad meshing failed on, `over_budget` a face budget the cage could not meet.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Cage {
     pub mesh: PolyMesh,
@@ -26,6 +26,21 @@ pub struct Cage {
     pub thin_flaps: Vec<ThinFlap>,
     /// Sheets the quad meshing failed on (see [`UnmeshedSheet`]).
     pub unmeshed_sheets: Vec<UnmeshedSheet>,
+    /// The face budget the automatic cage exceeds (see [`OverBudget`]), if any.
+    pub over_budget: Option<OverBudget>,
+}
+
+/// A face budget (`--faces`, or the automatic share of the remeshed triangles) that no cage of the
+/// medial surface met within its rebuilds: coarser quads stop lowering the count once every sheet
+/// loop and tube strip is down to a few faces, and the cage with the fewest faces is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct OverBudget {
+    /// Faces of the cage as built (before any refinement).
+    pub faces: usize,
+    /// The budget it exceeds.
+    pub budget: usize,
+    /// Whether the budget is the automatic one (else given by the user).
+    pub automatic: bool,
 }
 
 /// A medial sheet that the sheet path could not quad-mesh in its mean plane (no area, loops that

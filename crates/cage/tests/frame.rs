@@ -37,6 +37,9 @@ fn frame_is_a_slab_whose_cage_is_the_mid_plane_with_half_the_bar_depth() {
     assert_eq!(cage.mesh.group_names, ["sheet0"], "one mid-plane sheet");
     assert_eq!(stats.components, 1, "every bar in one sheet");
     assert!(cage.rim_hints.contains_key("sheet0"), "flat rims at the outline");
+    // Issue 4's budget: at most 2 % of the remeshed triangles (the slab sheet met it only once
+    // the budget search lowered the angle bound of its triangulation).
+    assert!(50 * stats.faces <= surface.triangles.len() && cage.over_budget.is_none(), "{} faces for {} triangles", stats.faces, surface.triangles.len());
     let (lo, hi) = surface.bbox().expect("bbox");
     let thin = (0..3).min_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b]))).unwrap();
     let mid = 0.5 * (lo[thin] + hi[thin]);

@@ -4,7 +4,7 @@
 
 mod common;
 
-use medialcad_cage::{build_cage, cage_stats, CageOptions};
+use medialcad_cage::{build_cage, cage_notes, cage_stats, CageOptions, OverBudget};
 use medialcad_mesh::progress::NoProgress;
 
 #[test]
@@ -48,4 +48,24 @@ fn a_face_budget_is_respected() {
     let stats = cage_stats(&cage);
     assert!(stats.faces <= 60 && stats.non_quad_faces.is_empty(), "{stats:?}");
     assert_eq!(stats.boundary_loops, 3);
+    assert_eq!(cage.over_budget, None);
+    assert!(serde_json::to_value(&stats).expect("stats serialize").get("over_budget").is_none());
+}
+
+#[test]
+fn a_budget_no_cage_meets_is_reported() {
+    // An all-quad sheet with an outer loop and two hole loops of at least 3 edges each has
+    // F = V_interior + E_boundary / 2 + 1 >= 6 faces (Euler, V - E + F = -1, 4 F = 2 E - E_b),
+    // so 4 faces cannot be met while both holes stay.
+    let (surface, medial) = common::medial_of("plate_holes");
+    let options = CageOptions { size: medialcad_cage::CageSize::Faces(4), ..Default::default() };
+    let cage = build_cage(&medial, &surface, &options, &NoProgress).expect("cage");
+    let stats = cage_stats(&cage);
+    assert_eq!(stats.boundary_loops, 3, "{stats:?}");
+    assert!(stats.faces >= 6, "{stats:?}");
+    assert_eq!(cage.over_budget, Some(OverBudget { faces: stats.faces, budget: 4, automatic: false }));
+    let notes = cage_notes(&cage);
+    assert_eq!(notes.iter().filter(|n| n.contains(&format!("the cage has {} faces, more than the 4 asked for", stats.faces))).count(), 1, "{notes:?}");
+    let json = serde_json::to_value(&stats).expect("stats serialize");
+    assert_eq!(json["over_budget"]["budget"], 4);
 }

@@ -14,7 +14,7 @@ fn bow_tie() -> (Vec<DVec2>, Vec<Vec<u32>>) {
 /// Total area of the quads `mesh_domain` makes from the loops (edge midpoints as new points).
 fn meshed_area(points: &[DVec2], loops: &[Vec<u32>]) -> f64 {
     let midpoint = |a: u32, b: u32| 0.5 * (points[a as usize] + points[b as usize]);
-    let quads = mesh_domain(points, loops, &[], 20.0, &midpoint).expect("the loops mesh");
+    let quads = mesh_domain(points, loops, &[], 20.0, 30.0, &midpoint).expect("the loops mesh");
     quads
         .quads
         .iter()
@@ -76,10 +76,10 @@ fn a_shared_junction_node_stays_on_both_sheets() {
     for loops in [&first, &second] {
         assert!(untangle_loops(&points, loops, &keep).loops.iter().any(|lp| lp.contains(&3)));
         // The untangled loops triangulate (no constraint crosses another), with the node a corner.
-        let quads = mesh_domain(&points, loops, &keep, 20.0, &midpoint).expect("the loops mesh");
+        let quads = mesh_domain(&points, loops, &keep, 20.0, 30.0, &midpoint).expect("the loops mesh");
         assert!(quads.quads.iter().any(|q| q.contains(&3)), "the node is on the mesh");
     }
     // Without the flag the bow tie leaves the node off (the case the flag is for).
-    let quads = mesh_domain(&points, &first, &[], 20.0, &midpoint).expect("the loops mesh");
+    let quads = mesh_domain(&points, &first, &[], 20.0, 30.0, &midpoint).expect("the loops mesh");
     assert!(!quads.quads.iter().any(|q| q.contains(&3)));
 }

@@ -30,7 +30,7 @@ pub struct CageArgs {
     /// of the automatic cage; the medial radii are mapped onto it.
     #[arg(long)]
     pub cage: Option<PathBuf>,
-    /// At most this many cage faces (default: automatic, at most 2 % of the remeshed triangles).
+    /// At most this many cage faces (default: automatic, at most 2 % of the remeshed triangles); a note says so when no automatic cage gets that small.
     #[arg(long)]
     pub faces: Option<usize>,
     /// Smoothing iterations of the mapped radii over cage neighbours (paper section 3.4.2).
