@@ -171,26 +171,32 @@ fn covering_caps(i: usize, balls: &[(DVec3, f64)], index: &BallIndex) -> Vec<(DV
 }
 
 /// Balls on a barycentric grid over the fan triangles of every cage face, with spacing at most
-/// `spacing` times the face's smallest radius (at least one step per edge, at most 32).
+/// `spacing` times the face's smallest radius (see [`face_balls`]).
 fn interpolated_balls(cage: &Cage, spacing: f64) -> Vec<(DVec3, f64)> {
-    let (p, r) = (&cage.mesh.positions, &cage.radii);
     let mut balls = Vec::new();
     for face in &cage.mesh.faces {
-        let r_min = face.iter().map(|&v| r[v as usize]).fold(f64::INFINITY, f64::min).max(1e-9);
-        for i in 1..face.len().saturating_sub(1) {
-            let t = [face[0], face[i], face[i + 1]].map(|v| v as usize);
-            let longest = (0..3).map(|k| p[t[k]].distance(p[t[(k + 1) % 3]])).fold(0.0, f64::max);
-            let steps = ((longest / (spacing * r_min)).ceil() as usize).clamp(1, 32);
-            for a in 0..=steps {
-                for b in 0..=steps - a {
-                    let (u, v) = (a as f64 / steps as f64, b as f64 / steps as f64);
-                    let w = 1.0 - u - v;
-                    balls.push((w * p[t[0]] + u * p[t[1]] + v * p[t[2]], w * r[t[0]] + u * r[t[1]] + v * r[t[2]]));
-                }
+        face_balls(&cage.mesh.positions, &cage.radii, face, spacing, &mut balls);
+    }
+    balls
+}
+
+/// Appends to `out` the balls on a barycentric grid over the fan triangles of `face` (centres
+/// and radii interpolated from its corners' `positions` and `radii`), with spacing at most
+/// `spacing` times the face's smallest radius (at least one step per edge, at most 32).
+pub(crate) fn face_balls(p: &[DVec3], r: &[f64], face: &[u32], spacing: f64, out: &mut Vec<(DVec3, f64)>) {
+    let r_min = face.iter().map(|&v| r[v as usize]).fold(f64::INFINITY, f64::min).max(1e-9);
+    for i in 1..face.len().saturating_sub(1) {
+        let t = [face[0], face[i], face[i + 1]].map(|v| v as usize);
+        let longest = (0..3).map(|k| p[t[k]].distance(p[t[(k + 1) % 3]])).fold(0.0, f64::max);
+        let steps = ((longest / (spacing * r_min)).ceil() as usize).clamp(1, 32);
+        for a in 0..=steps {
+            for b in 0..=steps - a {
+                let (u, v) = (a as f64 / steps as f64, b as f64 / steps as f64);
+                let w = 1.0 - u - v;
+                out.push((w * p[t[0]] + u * p[t[1]] + v * p[t[2]], w * r[t[0]] + u * r[t[1]] + v * r[t[2]]));
             }
         }
     }
-    balls
 }
 
 /// `n` nearly uniform unit vectors (golden-angle spiral).

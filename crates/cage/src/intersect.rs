@@ -10,6 +10,7 @@ use glam::DVec3;
 use medialcad_mesh::geometry::TriangleBvh;
 use medialcad_mesh::{PolyMesh, TriMesh};
 
+use crate::hausdorff::face_balls;
 use crate::stats::face_components;
 use crate::topology::polygon_edge_faces;
 
@@ -81,30 +82,101 @@ pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
 }
 
 /// Removes the faces of `mesh` that span empty space (tube hub fans across a node's arms, faces
-/// bridging a gap, an edge cutting across a concave notch): the centroid or an edge midpoint
-/// lies outside `surface` by more than the mean distance of the corners to it (about their
-/// medial radius), so the ball swept there overshoots the material. The edge midpoints took
-/// SimJEB 440's balls-to-proposal distance from 4.1 to 2.0 % of the diagonal (a quad across a
-/// lug's notch). Returns the number of faces removed.
+/// bridging a gap, an edge cutting across a concave notch): an edge midpoint lies outside
+/// `surface` by more than the mean distance of the corners to it (about their medial radius), so
+/// the ball swept there overshoots the material. The edge midpoints took SimJEB 440's
+/// balls-to-proposal distance from 4.1 to 2.0 % of the diagonal (a quad across a lug's notch).
+/// A face whose edges stay in the material but whose centroid lies that far out spans a hole (a
+/// coarse plate quad over a bolt hole): it goes only when its balls overshoot the material by
+/// more than the gap its removal would leave in the cover of the surface points its balls inside
+/// the material touch (their closest points), by the other faces' balls ([`FaceBalls`]; the
+/// faces over holes are taken by decreasing overshoot). On SimJEB 252 such a quad holds a corner
+/// of the base plate (16 mm of it uncovered without, against 7.6 mm of overshoot into the hole).
+/// Returns the number of faces removed.
 pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     if surface.triangles.is_empty() {
         return 0;
     }
     let bvh = TriangleBvh::new(surface);
     let distance = |q: DVec3| bvh.closest_point(q).map_or(0.0, |h| h.distance_squared.sqrt());
-    let alive: Vec<bool> = mesh
-        .faces
-        .iter()
-        .map(|face| {
-            let corners: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
-            let centroid = corners.iter().sum::<DVec3>() / corners.len() as f64;
-            let reach = corners.iter().map(|&c| distance(c)).sum::<f64>() / corners.len() as f64;
-            let n = corners.len();
-            let probes = std::iter::once(centroid).chain((0..n).map(|k| 0.5 * (corners[k] + corners[(k + 1) % n])));
-            probes.into_iter().all(|q| bvh.contains(q) || distance(q) <= reach)
-        })
-        .collect();
+    let out_by = |q: DVec3, reach: f64| !bvh.contains(q) && distance(q) > reach;
+    // Per face: an edge outside (a bridge, dropped), or only the centroid (over a hole).
+    let (mut bridges, mut over_holes) = (Vec::new(), Vec::new());
+    for (f, face) in mesh.faces.iter().enumerate() {
+        let corners: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
+        let n = corners.len();
+        let reach = corners.iter().map(|&c| distance(c)).sum::<f64>() / n as f64;
+        if (0..n).any(|k| out_by(0.5 * (corners[k] + corners[(k + 1) % n]), reach)) {
+            bridges.push(f);
+        } else if out_by(corners.iter().sum::<DVec3>() / n as f64, reach) {
+            over_holes.push(f);
+        }
+    }
+    let mut alive = vec![true; mesh.faces.len()];
+    bridges.iter().for_each(|&f| alive[f] = false);
+    if !over_holes.is_empty() {
+        let cover = FaceBalls::new(mesh, &distance);
+        let overshoot = |f: usize| cover.balls[f].iter().map(|&(c, r)| if bvh.contains(c) { r - distance(c) } else { r + distance(c) }).fold(0.0, f64::max);
+        let mut order: Vec<(f64, usize)> = over_holes.iter().map(|&f| (overshoot(f), f)).collect();
+        order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for (over, f) in order {
+            // The surface points its balls inside the material touch.
+            let touched: Vec<DVec3> = cover.balls[f].iter().filter(|&&(c, _)| bvh.contains(c)).filter_map(|&(c, _)| bvh.closest_point(c)).map(|h| h.point).collect();
+            if !touched.iter().any(|&q| cover.gap(q, &alive, f) > over) {
+                alive[f] = false;
+            }
+        }
+    }
     retain_faces(mesh, &alive)
+}
+
+/// Balls swept over each face of a cage before its radii are mapped ([`face_balls`], spaced at
+/// most [`FaceBalls::SPACING`] radii), the radii the corners' distances to the surface (a
+/// medial radius's proxy).
+struct FaceBalls {
+    balls: Vec<Vec<(DVec3, f64)>>,
+    /// Per face: the centre and radius of a sphere holding all its balls.
+    bounds: Vec<(DVec3, f64)>,
+}
+
+impl FaceBalls {
+    /// Ball spacing in radii: coarser than the acceptance metric's ([`crate::HausdorffOptions`]),
+    /// as the balls only compare a gap with an overshoot of about a radius or more.
+    const SPACING: f64 = 2.0;
+
+    fn new(mesh: &PolyMesh, distance: &dyn Fn(DVec3) -> f64) -> Self {
+        let radius: Vec<f64> = mesh.positions.iter().map(|&c| distance(c)).collect();
+        let balls: Vec<Vec<(DVec3, f64)>> = mesh
+            .faces
+            .iter()
+            .map(|face| {
+                let mut out = Vec::new();
+                face_balls(&mesh.positions, &radius, face, Self::SPACING, &mut out);
+                out
+            })
+            .collect();
+        let bounds = balls
+            .iter()
+            .map(|b| {
+                let centre = b.iter().map(|&(c, _)| c).sum::<DVec3>() / b.len().max(1) as f64;
+                (centre, b.iter().map(|&(c, r)| c.distance(centre) + r).fold(0.0, f64::max))
+            })
+            .collect();
+        Self { balls, bounds }
+    }
+
+    /// Distance from `q` to the nearest ball of the `alive` faces other than `skip` (0 inside).
+    fn gap(&self, q: DVec3, alive: &[bool], skip: usize) -> f64 {
+        let mut best = f64::INFINITY;
+        for (g, balls) in self.balls.iter().enumerate() {
+            let (centre, bound) = self.bounds[g];
+            if !alive[g] || g == skip || q.distance(centre) - bound >= best {
+                continue;
+            }
+            best = balls.iter().map(|&(c, r)| q.distance(c) - r).fold(best, f64::min);
+        }
+        best.max(0.0)
+    }
 }
 
 /// Keeps the faces of `mesh` (and their groups) marked in `alive`; returns how many went.

@@ -98,3 +98,52 @@ fn faces_whose_edge_spans_a_notch_are_dropped() {
     assert_eq!(drop_faces_outside(&mut m, &u), 1);
     assert_eq!(m.faces, vec![vec![4, 5, 6, 7]]);
 }
+
+/// A 40 x 40 plate 2 thick (z in [-1, 1]) with a 12 x 12 hole in its middle, as four boxes.
+fn plate_with_hole() -> TriMesh {
+    let parts = [
+        box_mesh(DVec3::new(0.0, 0.0, -1.0), DVec3::new(14.0, 40.0, 1.0)),
+        box_mesh(DVec3::new(26.0, 0.0, -1.0), DVec3::new(40.0, 40.0, 1.0)),
+        box_mesh(DVec3::new(14.0, 0.0, -1.0), DVec3::new(26.0, 14.0, 1.0)),
+        box_mesh(DVec3::new(14.0, 26.0, -1.0), DVec3::new(26.0, 40.0, 1.0)),
+    ];
+    let mut plate = TriMesh::default();
+    for part in parts {
+        let n = plate.positions.len() as u32;
+        plate.positions.extend(part.positions);
+        plate.triangles.extend(part.triangles.iter().map(|t| t.map(|v| v + n)));
+    }
+    plate
+}
+
+/// The plate's quad over the hole: its edges (y = 6, x = 34, y = 34, x = 6) run in the material,
+/// its centroid lies 6 from the hole's walls, more than the corners' distance 1 to the surface.
+fn quad_over_the_hole() -> Vec<DVec3> {
+    [(6.0, 6.0), (34.0, 6.0), (34.0, 34.0), (6.0, 34.0)].map(|(x, y)| DVec3::new(x, y, 0.0)).to_vec()
+}
+
+#[test]
+fn a_face_over_a_hole_that_alone_covers_the_plate_stays() {
+    // Without it no ball is left on the plate (its corners 20 or more from the remaining cover,
+    // against at most 1 + 6 + 1 of overshoot into the hole).
+    let mut m = mesh(quad_over_the_hole(), vec![vec![0, 1, 2, 3]]);
+    assert_eq!(drop_faces_outside(&mut m, &plate_with_hole()), 0);
+}
+
+#[test]
+fn a_face_over_a_hole_that_others_cover_goes() {
+    // Four strips on the frame around the hole cover the plate to its outline (their balls of
+    // radius 1 reach the plate's faces), so the quad over the hole only overshoots.
+    let mut p = quad_over_the_hole();
+    let strips = [((1.0, 1.0), (39.0, 13.0)), ((1.0, 27.0), (39.0, 39.0)), ((1.0, 1.0), (13.0, 39.0)), ((27.0, 1.0), (39.0, 39.0))];
+    let mut faces = vec![vec![0, 1, 2, 3]];
+    for ((x0, y0), (x1, y1)) in strips {
+        let n = p.len() as u32;
+        p.extend([(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| DVec3::new(x, y, 0.0)));
+        faces.push(vec![n, n + 1, n + 2, n + 3]);
+    }
+    let mut m = mesh(p, faces);
+    assert_eq!(drop_faces_outside(&mut m, &plate_with_hole()), 1);
+    assert_eq!(m.faces.len(), 4);
+    assert!(m.faces.iter().all(|f| f[0] >= 4), "the quad over the hole went");
+}
