@@ -12,8 +12,9 @@
 //! slab, the mid-plane and flange pairs.
 //!
 //! Both paths' cages are repaired by dropping the faces that span empty space (tube hub fans
-//! across the arms of a large node: on SimJEB 440 the balls-to-proposal distance falls from 13.6
-//! to 10.1 % of the diagonal, [`crate::intersect::drop_faces_outside`]) and those that cross
+//! whose edges cross the gap between a large node's arms: on SimJEB 440 the balls-to-proposal
+//! distance falls from 13.6 to 10.1 % of the diagonal; a face over a hole only when others
+//! cover what it covers, [`crate::intersect::drop_faces_outside`]) and those that cross
 //! others (mostly hub quads and strips passing each other at nodes,
 //! [`crate::intersect::drop_crossing_faces`]), and
 //! their pieces (sheets, tube networks) are then joined by bridge quads ([`crate::join`]).
@@ -263,7 +264,8 @@ fn path_cages(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves,
     let mut attempts = 0;
     let mut search = BudgetSearch::default();
     loop {
-        let (path, e) = sheet_quads(pruned, segmentation, curves, surface.triangles.len(), &sized, progress)?;
+        let (path, e, min_angle) = sheet_quads(pruned, segmentation, curves, surface.triangles.len(), &sized, progress)?;
+        sized.quad_min_angle_deg = min_angle;
         let kept: Vec<[u32; 3]> = (0..segmentation.sheets.len()).filter(|s| !path.failed.contains(s)).flat_map(|s| segmentation.sheets[s].triangles.iter().copied()).collect();
         edge = e;
         sheet_cage = finish(with_tubes(pruned, &kept, path.mesh, path.groups, edge, lone, options))?;
@@ -346,7 +348,7 @@ fn slab_cage(surface: &TriMesh, options: &CageOptions, progress: &dyn Progress) 
         CageSize::Auto => CageOptions { size: CageSize::Faces(auto_budget(options, surface)), ..options.clone() },
         _ => options.clone(),
     };
-    let (path, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
+    let (path, _, _) = sheet_quads(&mid, &segmentation, &curves, surface.triangles.len(), &sized, progress)?;
     if path.mesh.faces.is_empty() {
         return Ok(None);
     }
@@ -384,8 +386,7 @@ fn choose(mut cages: Vec<Cage>, surface: &TriMesh, budget: Option<usize>, progre
     progress.begin("choose the cage", None);
     let mut best = (f64::INFINITY, 0);
     for (i, cage) in cages.iter().enumerate() {
-        let h = cage_hausdorff(cage, surface, &HausdorffOptions::default())?;
-        let d = h.max;
+        let d = cage_hausdorff(cage, surface, &HausdorffOptions::default())?.max;
         if d < best.0 {
             best = (d, i);
         }

@@ -81,16 +81,16 @@ pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
     removed
 }
 
-/// Removes the faces of `mesh` that span empty space (tube hub fans across a node's arms, faces
-/// bridging a gap, an edge cutting across a concave notch): an edge midpoint lies outside
+/// Removes the faces of `mesh` that span empty space (tube hub fans whose edges cross a node's
+/// arms, faces bridging a gap, an edge cutting across a concave notch): an edge midpoint lies outside
 /// `surface` by more than the mean distance of the corners to it (about their medial radius), so
 /// the ball swept there overshoots the material. The edge midpoints took SimJEB 440's
 /// balls-to-proposal distance from 4.1 to 2.0 % of the diagonal (a quad across a lug's notch).
 /// A face whose edges stay in the material but whose centroid lies that far out spans a hole (a
 /// coarse plate quad over a bolt hole): it goes only when its balls overshoot the material by
-/// more than the gap its removal would leave in the cover of the surface points its balls inside
-/// the material touch (their closest points), by the other faces' balls ([`FaceBalls`]; the
-/// faces over holes are taken by decreasing overshoot). On SimJEB 252 such a quad holds a corner
+/// more than the gap its removal would leave, by the other faces' balls ([`FaceBalls`]), at the
+/// surface points nearest to its ball centres inside the material (the faces over holes are
+/// taken by decreasing overshoot). On SimJEB 252 such a quad holds a corner
 /// of the base plate (16 mm of it uncovered without, against 7.6 mm of overshoot into the hole).
 /// Returns the number of faces removed.
 pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
@@ -116,13 +116,28 @@ pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     bridges.iter().for_each(|&f| alive[f] = false);
     if !over_holes.is_empty() {
         let cover = FaceBalls::new(mesh, &distance);
-        let overshoot = |f: usize| cover.balls[f].iter().map(|&(c, r)| if bvh.contains(c) { r - distance(c) } else { r + distance(c) }).fold(0.0, f64::max);
-        let mut order: Vec<(f64, usize)> = over_holes.iter().map(|&f| (overshoot(f), f)).collect();
+        // Per face over a hole: the overshoot of its balls beyond the material, and the surface
+        // points nearest to its ball centres inside the material.
+        let mut order: Vec<(f64, usize, Vec<DVec3>)> = over_holes
+            .iter()
+            .map(|&f| {
+                let (mut overshoot, mut nearest) = (0.0f64, Vec::new());
+                for &(c, r) in &cover.balls[f] {
+                    let Some(hit) = bvh.closest_point(c) else { continue };
+                    let d = hit.distance_squared.sqrt();
+                    if bvh.contains(c) {
+                        overshoot = overshoot.max(r - d);
+                        nearest.push(hit.point);
+                    } else {
+                        overshoot = overshoot.max(r + d);
+                    }
+                }
+                (overshoot, f, nearest)
+            })
+            .collect();
         order.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-        for (over, f) in order {
-            // The surface points its balls inside the material touch.
-            let touched: Vec<DVec3> = cover.balls[f].iter().filter(|&&(c, _)| bvh.contains(c)).filter_map(|&(c, _)| bvh.closest_point(c)).map(|h| h.point).collect();
-            if !touched.iter().any(|&q| cover.gap(q, &alive, f) > over) {
+        for (overshoot, f, nearest) in order {
+            if !nearest.iter().any(|&q| cover.gap(q, &alive, f) > overshoot) {
                 alive[f] = false;
             }
         }

@@ -28,10 +28,14 @@ use crate::CageError;
 const FACES_PER_AREA: f64 = 2.0;
 
 /// The sheet path's quads (groups `sheet0`, ...), their vertex groups, the sheets that failed
-/// to mesh and the quad edge length: sized by `options.size` (the automatic size is
-/// `options.sheet_face_fraction` of the `surface_triangles`, quads no smaller than the mean
-/// medial radius; a face budget enlarges the edge length until the cage fits).
-pub(crate) fn sheet_quads(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves, surface_triangles: usize, options: &CageOptions, progress: &dyn Progress) -> Result<(Assembled, f64), CageError> {
+/// to mesh, the quad edge length and the triangulation's angle bound: sized by `options.size`
+/// (the automatic size is `options.sheet_face_fraction` of the `surface_triangles`, quads no
+/// smaller than the mean medial radius; a face budget enlarges the edge length until the cage
+/// fits, see [`BudgetSearch`]).
+pub(crate) fn sheet_quads(pruned: &MedialMesh, segmentation: &Segmentation, curves: &Curves, surface_triangles: usize, options: &CageOptions, progress: &dyn Progress) -> Result<(Assembled, f64, f64), CageError> {
+    if !(0.0..=30.0).contains(&options.quad_min_angle_deg) {
+        return Err(CageError::InvalidOption(format!("quad_min_angle_deg {} (0 to 30 degrees)", options.quad_min_angle_deg)));
+    }
     let area: f64 = segmentation.sheets.iter().map(|s| s.area).sum();
     let mean_radius = if area > 0.0 {
         segmentation.sheets.iter().map(|s| s.area * s.mean_radius).sum::<f64>() / area
@@ -61,7 +65,7 @@ pub(crate) fn sheet_quads(pruned: &MedialMesh, segmentation: &Segmentation, curv
         }
     }
     progress.end();
-    Ok((built, edge))
+    Ok((built, edge, min_angle))
 }
 
 /// The angle bound (degrees) below which Ruppert's refinement provably terminates (20.7 degrees;

@@ -124,7 +124,7 @@ pub fn cage_notes(cage: &Cage) -> Vec<String> {
     if let Some(b) = cage.over_budget {
         let asked = if b.automatic { format!("the automatic budget of {} (a share of the remeshed triangles)", b.budget) } else { format!("the {} asked for", b.budget) };
         notes.push(format!(
-            "the cage has {} faces, more than {asked}: the fewest the automatic cage reached on this medial surface (coarser quads stop lowering the count once each sheet loop and tube strip is down to a few faces); a user-made cage (--cage) can be smaller",
+            "the cage has {} faces, more than {asked}: the automatic cage found none within it on this medial surface (coarser quads stop lowering the count once each sheet loop and tube strip is down to a few faces); a user-made cage (--cage) can be smaller",
             b.faces
         ));
     }

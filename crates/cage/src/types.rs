@@ -26,13 +26,14 @@ pub struct Cage {
     pub thin_flaps: Vec<ThinFlap>,
     /// Sheets the quad meshing failed on (see [`UnmeshedSheet`]).
     pub unmeshed_sheets: Vec<UnmeshedSheet>,
-    /// The face budget the automatic cage exceeds (see [`OverBudget`]), if any.
+    /// The face budget (automatic or `--faces`) the built cage exceeds (see [`OverBudget`]).
     pub over_budget: Option<OverBudget>,
 }
 
 /// A face budget (`--faces`, or the automatic share of the remeshed triangles) that no cage of the
-/// medial surface met within its rebuilds: coarser quads stop lowering the count once every sheet
-/// loop and tube strip is down to a few faces, and the cage with the fewest faces is taken.
+/// medial surface met within its rebuilds (coarser quads stop lowering the count once every sheet
+/// loop and tube strip is down to a few faces); the cage is then the one with the fewest faces
+/// among the paths' last rebuilds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 pub struct OverBudget {
     /// Faces of the cage as built (before any refinement).
