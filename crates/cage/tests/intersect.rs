@@ -147,3 +147,22 @@ fn a_face_over_a_hole_that_others_cover_goes() {
     assert_eq!(m.faces.len(), 4);
     assert!(m.faces.iter().all(|f| f[0] >= 4), "the quad over the hole went");
 }
+
+#[test]
+fn a_hub_face_across_the_gap_between_two_arms_goes_even_alone() {
+    // An L of two bars 4 wide and 2 thick (arms along x and y, meeting at the origin) and a
+    // quad from the node out along both arms: its edge x = 18 crosses the gap between the arms
+    // 6 outside them (more than the corners' distance 1), so it bridges, and bridges go even
+    // when nothing else covers the bars (unlike a face over a hole).
+    let arms = [box_mesh(DVec3::new(4.0, 0.0, -1.0), DVec3::new(20.0, 4.0, 1.0)), box_mesh(DVec3::new(0.0, 0.0, -1.0), DVec3::new(4.0, 20.0, 1.0))];
+    let mut l = TriMesh::default();
+    for part in arms {
+        let n = l.positions.len() as u32;
+        l.positions.extend(part.positions);
+        l.triangles.extend(part.triangles.iter().map(|t| t.map(|v| v + n)));
+    }
+    let p = [(2.0, 2.0), (18.0, 2.0), (18.0, 18.0), (2.0, 18.0)].map(|(x, y)| DVec3::new(x, y, 0.0));
+    let mut m = mesh(p.to_vec(), vec![vec![0, 1, 2, 3]]);
+    assert_eq!(drop_faces_outside(&mut m, &l), 1);
+    assert!(m.faces.is_empty());
+}
