@@ -82,17 +82,17 @@ pub fn drop_crossing_faces(mesh: &mut PolyMesh) -> usize {
 }
 
 /// Removes the faces of `mesh` that span empty space (tube hub fans whose edges cross a node's
-/// arms, faces bridging a gap, an edge cutting across a concave notch): an edge midpoint lies outside
-/// `surface` by more than the mean distance of the corners to it (about their medial radius), so
-/// the ball swept there overshoots the material. The edge midpoints took SimJEB 440's
+/// arms, faces bridging a gap, an edge cutting across a concave notch): an edge midpoint lies
+/// outside `surface` by more than the mean distance of the corners to it (about their medial
+/// radius), so the ball swept there overshoots the material. The edge midpoints took SimJEB 440's
 /// balls-to-proposal distance from 4.1 to 2.0 % of the diagonal (a quad across a lug's notch).
 /// A face whose edges stay in the material but whose centroid lies that far out spans a hole (a
 /// coarse plate quad over a bolt hole): it goes only when its balls overshoot the material by
 /// more than the gap its removal would leave, by the other faces' balls ([`FaceBalls`]), at the
 /// surface points nearest to its ball centres inside the material (the faces over holes are
-/// taken by decreasing overshoot). On SimJEB 252 such a quad holds a corner
-/// of the base plate (16 mm of it uncovered without, against 7.6 mm of overshoot into the hole).
-/// Returns the number of faces removed.
+/// taken by decreasing overshoot). On SimJEB 252 such a quad holds a corner of the base plate
+/// (16 mm of it uncovered without, against 7.6 mm of overshoot into the hole). Returns the number
+/// of faces removed.
 pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     if surface.triangles.is_empty() {
         return 0;
@@ -100,12 +100,14 @@ pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     let bvh = TriangleBvh::new(surface);
     let distance = |q: DVec3| bvh.closest_point(q).map_or(0.0, |h| h.distance_squared.sqrt());
     let out_by = |q: DVec3, reach: f64| !bvh.contains(q) && distance(q) > reach;
+    // Each vertex's distance to the surface: the radius proxy of the reach and of the balls.
+    let depth: Vec<f64> = mesh.positions.iter().map(|&c| distance(c)).collect();
     // Per face: an edge outside (a bridge, dropped), or only the centroid (over a hole).
     let (mut bridges, mut over_holes) = (Vec::new(), Vec::new());
     for (f, face) in mesh.faces.iter().enumerate() {
         let corners: Vec<DVec3> = face.iter().map(|&v| mesh.positions[v as usize]).collect();
         let n = corners.len();
-        let reach = corners.iter().map(|&c| distance(c)).sum::<f64>() / n as f64;
+        let reach = face.iter().map(|&v| depth[v as usize]).sum::<f64>() / n as f64;
         if (0..n).any(|k| out_by(0.5 * (corners[k] + corners[(k + 1) % n]), reach)) {
             bridges.push(f);
         } else if out_by(corners.iter().sum::<DVec3>() / n as f64, reach) {
@@ -115,7 +117,7 @@ pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
     let mut alive = vec![true; mesh.faces.len()];
     bridges.iter().for_each(|&f| alive[f] = false);
     if !over_holes.is_empty() {
-        let cover = FaceBalls::new(mesh, &distance);
+        let cover = FaceBalls::new(mesh, &depth);
         // Per face over a hole: the overshoot of its balls beyond the material, and the surface
         // points nearest to its ball centres inside the material.
         let mut order: Vec<(f64, usize, Vec<DVec3>)> = over_holes
@@ -146,7 +148,7 @@ pub fn drop_faces_outside(mesh: &mut PolyMesh, surface: &TriMesh) -> usize {
 }
 
 /// Balls swept over each face of a cage before its radii are mapped ([`face_balls`], spaced at
-/// most [`FaceBalls::SPACING`] radii), the radii the corners' distances to the surface (a
+/// most [`FaceBalls::SPACING`] radii), with the vertices' distances to the surface as radii (a
 /// medial radius's proxy).
 struct FaceBalls {
     balls: Vec<Vec<(DVec3, f64)>>,
@@ -159,14 +161,13 @@ impl FaceBalls {
     /// as the balls only compare a gap with an overshoot of about a radius or more.
     const SPACING: f64 = 2.0;
 
-    fn new(mesh: &PolyMesh, distance: &dyn Fn(DVec3) -> f64) -> Self {
-        let radius: Vec<f64> = mesh.positions.iter().map(|&c| distance(c)).collect();
+    fn new(mesh: &PolyMesh, radius: &[f64]) -> Self {
         let balls: Vec<Vec<(DVec3, f64)>> = mesh
             .faces
             .iter()
             .map(|face| {
                 let mut out = Vec::new();
-                face_balls(&mesh.positions, &radius, face, Self::SPACING, &mut out);
+                face_balls(&mesh.positions, radius, face, Self::SPACING, &mut out);
                 out
             })
             .collect();

@@ -11,6 +11,23 @@ use medialcad_mesh::TriMesh;
 
 use crate::progress::Bars;
 
+/// The remeshing option the commands that remesh a proposal share.
+#[derive(clap::Args)]
+pub struct RemeshArgs {
+    /// Target edge length of the proposal's isotropic remeshing (mm); default: median thickness
+    /// / 3 (at most the thinnest members' / 1.15), refined until the remesh lies within 0.5 % of
+    /// the bounding-box diagonal of the input.
+    #[arg(long)]
+    pub edge_length: Option<f64>,
+}
+
+impl RemeshArgs {
+    /// The remeshing: the defaults with the given edge length.
+    pub fn options(&self) -> RemeshOptions {
+        RemeshOptions { target_edge_length: self.edge_length, ..Default::default() }
+    }
+}
+
 /// Reads `path`, repairs what can be repaired (reported on stderr unless `quiet`) and errors when
 /// the result is not a closed manifold without self-intersections.
 pub fn read_closed_surface(path: &Path, repair: &RepairOptions, quiet: bool) -> Result<(TriMesh, RepairReport)> {

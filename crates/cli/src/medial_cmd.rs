@@ -12,7 +12,7 @@ use medialcad_mesh::progress::Progress;
 use medialcad_mesh::remesh::RemeshOptions;
 use serde_json::json;
 
-use crate::input::read_proposal;
+use crate::input::{read_proposal, RemeshArgs};
 use crate::progress::Bars;
 
 /// Options of `medialcad medial`.
@@ -23,11 +23,8 @@ pub struct MedialArgs {
     /// Output folder (created when missing).
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
-    /// Target edge length of the isotropic remeshing (mm); default: median thickness / 3 (at
-    /// most the thinnest members' / 1.15), refined until the remesh lies within 0.5 % of the
-    /// bounding-box diagonal of the input.
-    #[arg(long)]
-    pub edge_length: Option<f64>,
+    #[command(flatten)]
+    pub remesh: RemeshArgs,
     /// Remeshing iterations.
     #[arg(long, default_value_t = 8)]
     pub remesh_iterations: usize,
@@ -49,11 +46,7 @@ pub struct MedialArgs {
 pub fn run(args: &MedialArgs, bars: &Bars) -> Result<String> {
     let start = Instant::now();
     let repair = RepairOptions { min_island_fraction: args.min_island_fraction, ..Default::default() };
-    let remesh = RemeshOptions {
-        target_edge_length: args.edge_length,
-        iterations: args.remesh_iterations,
-        ..Default::default()
-    };
+    let remesh = RemeshOptions { iterations: args.remesh_iterations, ..args.remesh.options() };
     let options = MedialOptions {
         pre_smooth_iterations: args.pre_smooth,
         post_smooth_iterations: args.post_smooth,

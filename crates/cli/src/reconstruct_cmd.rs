@@ -12,25 +12,22 @@ use medialcad_medial::medial_axis;
 use medialcad_mesh::check::RepairOptions;
 use medialcad_mesh::io::read_tri_mesh;
 use medialcad_mesh::progress::Progress;
-use medialcad_mesh::remesh::RemeshOptions;
 use medialcad_solid::{self_intersections, Edits, Fold};
 
-use crate::input::read_proposal;
+use crate::input::{read_proposal, RemeshArgs};
 use crate::progress::Bars;
 
 /// Options shared by `cage` and `reconstruct`.
 #[derive(clap::Args)]
 pub struct CageArgs {
-    /// Target edge length of the proposal's isotropic remeshing (mm); default: median thickness
-    /// / 3 (at most the thinnest members' / 1.15), refined until the remesh lies within 0.5 % of
-    /// the bounding-box diagonal of the input.
-    #[arg(long)]
-    pub edge_length: Option<f64>,
+    #[command(flatten)]
+    pub remesh: RemeshArgs,
     /// A user-made quad cage (OBJ, e.g. from Blender; groups become radius groups) used instead
     /// of the automatic cage; the medial radii are mapped onto it.
     #[arg(long)]
     pub cage: Option<PathBuf>,
-    /// At most this many cage faces (default: automatic, at most 2 % of the remeshed triangles); a note says so when no automatic cage gets that small.
+    /// At most this many cage faces (default: automatic, at most 2 % of the remeshed triangles);
+    /// a note says so when no automatic cage gets that small.
     #[arg(long)]
     pub faces: Option<usize>,
     /// Smoothing iterations of the mapped radii over cage neighbours (paper section 3.4.2).
@@ -45,11 +42,6 @@ pub struct CageArgs {
 }
 
 impl CageArgs {
-    /// The remeshing of a proposal: the defaults with the given edge length.
-    fn remesh(&self) -> RemeshOptions {
-        RemeshOptions { target_edge_length: self.edge_length, ..Default::default() }
-    }
-
     fn apply(&self, options: &mut ReconstructOptions) {
         options.user_cage = self.cage.clone();
         if let Some(n) = self.faces {
@@ -101,7 +93,7 @@ pub fn run_reconstruct(args: &ReconstructArgs, bars: &Bars) -> Result<String> {
     if let Some(path) = &args.edits {
         options.edits = Edits::read(path)?;
     }
-    let surface = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh(), bars)?;
+    let surface = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh.options(), bars)?;
     let result = reconstruct(&surface, &options, bars)?;
     for note in cage_notes(&result.base_cage) {
         eprintln!("note: {note}");
@@ -151,7 +143,7 @@ pub fn run_cage(args: &CageCmdArgs, bars: &Bars) -> Result<String> {
     let mut options = ReconstructOptions::default();
     args.cage.apply(&mut options);
     let (medial, surface) = if is_ma(&args.input) {
-        if args.cage.edge_length.is_some() {
+        if args.cage.remesh.edge_length.is_some() {
             anyhow::bail!("--edge-length remeshes a proposal; the .ma input {} comes with its remeshed surface", args.input.display());
         }
         let surface_path = args.input.with_file_name("remeshed.stl");
@@ -159,7 +151,7 @@ pub fn run_cage(args: &CageCmdArgs, bars: &Bars) -> Result<String> {
             .with_context(|| format!("a .ma input needs the remeshed surface {} beside it", surface_path.display()))?;
         (read_ma(&args.input)?, surface)
     } else {
-        let prepared = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh(), bars)?;
+        let prepared = read_proposal(&args.input, &RepairOptions::default(), &args.cage.remesh.options(), bars)?;
         (medial_axis(&prepared.remeshed, &options.medial, bars)?.medial, prepared.remeshed)
     };
     let cage = make_cage(&medial, &surface, &options, bars)?;
